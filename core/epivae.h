@@ -1,0 +1,28 @@
+/* epivae — the one public header of libepivae.
+ *
+ * Reproduces "Reentrant Rigidity Transition in Planar Epithelia with Volume-
+ * and Area Elasticity" (Sarkar & Krajnc). Dimensionless units throughout:
+ * lengths in V0^(1/3), energies in kS V0^(4/3).
+ *
+ * Modules (one prefix each, one file each):
+ *   ev_error      status codes and the error reporter      error.c
+ *   ev_tissue     periodic polygonal tissue, lattice        tissue.c
+ *   ev_geom       2D polygon geometry with gradients        geom.c
+ *   ev_h5         HDF5 files, pipes, atomic output          h5.c
+ *   ev_tissue_io  the tissue file contract                  tissue_io.c
+ *   ev_cli        tool argument and progress helpers        cli.c
+ * Further modules are listed in their own headers, included below. */
+#ifndef EPIVAE_H
+#define EPIVAE_H
+
+#define EV_VERSION "0.1.0"
+
+#include "ev_error.h"
+#include "ev_tissue.h"
+#include "ev_geom.h"
+#include "ev_h5.h"
+#include "ev_tissue_io.h"
+#include "ev_cli.h"
+#include "ev_modules.h"
+
+#endif

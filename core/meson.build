@@ -1,0 +1,16 @@
+# libepivae: everything the tools share, once.
+core_sources = files('error.c', 'tissue.c', 'geom.c', 'h5.c', 'tissue_io.c', 'cli.c')
+# Generator physics: 2D APE energy, OU tensions, T1 transitions, integrator.
+core_sources += files()
+# Relaxer physics: 3D prism geometry, VAE and projected energies, minimizers, theory, sweep I/O.
+core_sources += files()
+# Analysis: statistics, structure factor, fits.
+core_sources += files()
+
+epivae_lib = library('epivae', core_sources,
+  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep],
+  install : true)
+
+epivae_dep = declare_dependency(link_with : epivae_lib,
+  include_directories : include_directories('.'),
+  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep])

@@ -1,0 +1,1 @@
+# generator: filled in by its issue

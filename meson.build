@@ -1,0 +1,25 @@
+project('epivae', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0',
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+
+m_dep = cc.find_library('m', required : true)
+gsl_dep = dependency('gsl')
+fftw_dep = dependency('fftw3')
+hdf5_dep = dependency('hdf5', language : 'c')
+# The HDF5 high-level library (file images); meson's hdf5 dependency may or may not carry it.
+hdf5_hl_dep = cc.find_library('hdf5_serial_hl', required : false)
+if not hdf5_hl_dep.found()
+  hdf5_hl_dep = cc.find_library('hdf5_hl', required : true)
+endif
+
+subdir('core')
+subdir('generator')
+subdir('relax3d')
+subdir('analysis')
+subdir('tests')
+subdir('bench')

@@ -1,0 +1,1 @@
+# relax3d: filled in by its issue
