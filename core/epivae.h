@@ -11,6 +11,7 @@
  *   ev_h5         HDF5 files, pipes, atomic output          h5.c
  *   ev_tissue_io  the tissue file contract                  tissue_io.c
  *   ev_cli        tool argument and progress helpers        cli.c
+ *   ev_theory     closed-form theory of the paper           theory.c
  * Further modules are listed in their own headers, included below. */
 #ifndef EPIVAE_H
 #define EPIVAE_H
@@ -23,6 +24,7 @@
 #include "ev_h5.h"
 #include "ev_tissue_io.h"
 #include "ev_cli.h"
+#include "ev_theory.h"
 #include "ev_modules.h"
 
 #endif
