@@ -5,6 +5,12 @@
 /* generator physics */
 
 /* relaxer physics */
+#include "ev_prism.h"
+#include "ev_vae.h"
+#include "ev_projected.h"
+#include "ev_minimize.h"
+#include "ev_sweep_io.h"
+#include "ev_relax.h"
 
 /* analysis */
 

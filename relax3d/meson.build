@@ -1,1 +1,2 @@
-# relax3d: filled in by its issue
+# epivae-relax3d: the thin tool over core/relax.c (docs/relax3d.md).
+relax3d_exe = executable('epivae-relax3d', 'main.c', dependencies : epivae_dep, install : true)

@@ -1,1 +1,2 @@
 # tests for relax3d
+mktissue = executable('mktissue', 'mktissue.c', dependencies : epivae_dep)

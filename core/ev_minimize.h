@@ -1,0 +1,94 @@
+/* ev_minimize — local minimization of a smooth function of a flat double
+ * array, in GSL multimin's init / iterate / test shape.
+ *
+ * Methods:
+ *   EV_MIN_FIRE   Fast Inertial Relaxation Engine (Bitzek et al., PRL 97,
+ *                 170201 (2006)): semi-implicit Euler MD with velocity mixing
+ *                 v <- (1-a) v + a |v| F/|F| and adaptive step; on uphill
+ *                 power (F.v <= 0) velocities are zeroed, the step is halved and
+ *                 the position is moved back by half a step (the correction of
+ *                 Guenole et al., Comput. Mater. Sci. 175, 109584 (2020)).
+ *   EV_MIN_CG     GSL gsl_multimin_fdfminimizer_conjugate_pr (Polak-Ribiere).
+ *   EV_MIN_BFGS   GSL gsl_multimin_fdfminimizer_vector_bfgs2.
+ *   EV_MIN_EULER  explicit Euler gradient descent x <- x - dt g (the paper's
+ *                 integrator, dt = Delta t / eta = 1e-3).
+ *
+ * Convergence ("max force"): the first 2*npair components are grouped in
+ * 2-vectors (vertex positions) and measured by their Euclidean norm, the
+ * remaining components by their absolute value; max force is the largest of
+ * these over the gradient. The test is max force <= ftol.
+ *
+ * GSL methods can stall when energy differences fall below round-off before
+ * the force tolerance is met: iterate then returns EV_ENOCONV (after five
+ * consecutive restarts without progress) and the run is reported as not
+ * converged. */
+#ifndef EV_MINIMIZE_H
+#define EV_MINIMIZE_H
+
+#include <stddef.h>
+
+enum ev_minimize_method { EV_MIN_FIRE = 0, EV_MIN_CG, EV_MIN_BFGS, EV_MIN_EULER, EV_MIN_NMETHODS };
+
+/* Energy and gradient at x[n]: *f = f(x), g[n] = grad f(x). Returns EV_OK or
+ * an ev_status (which aborts the minimization). */
+typedef int (*ev_minimize_fdf)(const double *x, double *f, double *g, void *params);
+
+typedef struct ev_minimize_opts {
+    double dt;         /* FIRE initial step, Euler step (default FIRE 0.02, Euler 1e-3) */
+    double dt_max;     /* FIRE largest step (default 0.2) */
+    double max_move;   /* FIRE: largest change of one component in one step (default 0.05) */
+    double dt_stiffness; /* FIRE: if > 0, dt_max is capped at dt_stiffness / sqrt(lambda_max), with
+                          * lambda_max the largest Hessian eigenvalue at the start point (power
+                          * iteration, 20 finite-difference Hessian-vector products) */
+    int n_min;         /* FIRE: steps of downhill motion before dt grows (5) */
+    double f_inc, f_dec, alpha_start, f_alpha; /* FIRE: 1.1, 0.5, 0.1, 0.99 */
+    double gsl_step;   /* GSL initial step size (0.01) */
+    double gsl_tol;    /* GSL line-search tolerance (0.1 bfgs2, 1e-4... see .c) */
+} ev_minimize_opts;
+
+/* Fill o with the defaults of method. */
+void ev_minimize_defaults(int method, ev_minimize_opts *o);
+/* "fire", "cg", "bfgs", "euler" -> method, or -1. */
+int ev_minimize_method_from_name(const char *name);
+const char *ev_minimize_method_name(int method);
+
+typedef struct ev_minimize ev_minimize;
+
+/* Workspace for n unknowns of which the first 2*npair are grouped as
+ * 2-vectors. NULL on failure (message set). */
+ev_minimize *ev_minimize_alloc(int method, size_t n, size_t npair);
+void ev_minimize_free(ev_minimize *m); /* NULL is a no-op */
+
+/* Start from x0[n] (copied); evaluates f and g once. opts NULL = defaults.
+ * The fdf/params pair must stay valid until the next init or free. */
+int ev_minimize_init(ev_minimize *m, ev_minimize_fdf fdf, void *params, const double *x0,
+                     const ev_minimize_opts *opts);
+/* One step. EV_OK, EV_ENOCONV (the method can make no more progress), or
+ * the status returned by fdf. */
+int ev_minimize_iterate(ev_minimize *m);
+/* 1 when max force <= ftol at the current point, else 0. */
+int ev_minimize_test(const ev_minimize *m, double ftol);
+
+const double *ev_minimize_x(const ev_minimize *m);  /* current point [n] */
+const double *ev_minimize_g(const ev_minimize *m);  /* its gradient [n] */
+double ev_minimize_f(const ev_minimize *m);
+double ev_minimize_max_force(const ev_minimize *m);
+long ev_minimize_iterations(const ev_minimize *m);   /* iterate calls since init */
+long ev_minimize_evaluations(const ev_minimize *m);  /* fdf calls since init */
+
+/* FIRE: the stiffness lambda_max estimated at init (NAN if not), the dt_max in use. */
+double ev_minimize_stiffness(const ev_minimize *m);
+double ev_minimize_dt_max(const ev_minimize *m);
+
+/* 1 when the last ev_minimize_run stopped because the method stalled. */
+int ev_minimize_stalled(const ev_minimize *m);
+
+/* Max force of a gradient g[n] with the grouping above. */
+double ev_minimize_force_norm(size_t n, size_t npair, const double *g);
+
+/* Iterate until converged (max force <= ftol) or max_steps iterations or the
+ * method stalls. *converged = 1/0. Returns EV_OK (also when not converged) or
+ * an error status from fdf. */
+int ev_minimize_run(ev_minimize *m, double ftol, long max_steps, int *converged);
+
+#endif

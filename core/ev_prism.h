@@ -1,0 +1,63 @@
+/* ev_prism — general 3D geometry of prismatic cells (SM I), with analytic
+ * gradients.
+ *
+ * A cell with n sides is a polyhedron with 2n points: apical points
+ * A_j = (a_j, h), j < n, and basal points B_j = (b_j, 0), where a_j, b_j are
+ * the unwrapped in-plane positions (counter-clockwise seen from +z). Its
+ * faces, all oriented with outward normals, are
+ *   apical   A_0 A_1 ... A_{n-1}            (normal +z)
+ *   basal    B_{n-1} ... B_1 B_0            (normal -z)
+ *   lateral  B_j B_{j+1} A_{j+1} A_j        (one quad per side; non-planar
+ *                                             when a and b differ)
+ * Point indexing in every gradient array: point j < n is A_j, point n + j is
+ * B_j; array g[2n][3] holds d(quantity)/d(x, y, z) of each point.
+ *
+ * Face area (SM I): sum over the fan of triangles (r_mu, r_mu+1, c) about the
+ * vertex mean c = (1/m) sum r_mu, each counted by its unsigned area
+ * |(r_mu - c) x (r_mu+1 - c)|/2. For a planar polygon that is star-shaped
+ * about c (every convex polygon) this is the polygon's area exactly.
+ * Cell volume (SM I): sum over faces and fan triangles of
+ * (1/6) c . (r_mu x r_mu+1), exact for the closed triangulated surface and
+ * independent of the origin. Units: lengths [V0^(1/3)]. */
+#ifndef EV_PRISM_H
+#define EV_PRISM_H
+
+#include "ev_tissue.h"
+
+/* Area of a polygon of m points r[m][3] by the centroid fan. If g is not
+ * NULL, g[m][3] receives dA/dr (overwritten). */
+double ev_prism_polygon_area(int m, const double *r, double *g);
+
+/* Signed volume term (1/6) sum_mu c . (r_mu x r_mu+1) of one outward-oriented
+ * face r[m][3]. If g is not NULL, g[m][3] receives its gradient (overwritten). */
+double ev_prism_face_volume(int m, const double *r, double *g);
+
+/* Geometry of one prism cell and, if wanted, the gradients of V, S and the
+ * lateral area with respect to its 2n points (layout above). */
+typedef struct ev_prism_cell {
+    int n;          /* sides */
+    double V;       /* volume */
+    double S;       /* total surface area = A_ap + A_bas + A_lat */
+    double A_ap;    /* apical face area (centroid fan) */
+    double A_bas;   /* basal face area (centroid fan) */
+    double A_lat;   /* lateral area, sum of the n quads */
+    double gV[2 * EV_MAX_SIDES * 3];
+    double gS[2 * EV_MAX_SIDES * 3];
+    double gL[2 * EV_MAX_SIDES * 3];
+} ev_prism_cell;
+
+/* Fill pc for the prism with apical a[n][2] at z = h and basal b[n][2] at
+ * z = 0 (unwrapped, the same periodic image). want_grad = 0 skips the
+ * gradients. */
+void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int want_grad, ev_prism_cell *pc);
+
+/* Unwrapped apical a[n][2] and basal b[n][2] coordinates of cell c, shifted
+ * so that a_0 is the origin (cell-local coordinates, so that results do not
+ * depend on where the cell sits in the box): a by minimum-image steps along
+ * the cell, b_j = a_j + minimg(basal[v_j] - pos[v_j]). basal NULL means
+ * b = a (symmetric). origin (may be NULL) receives the absolute position of
+ * a_0. Returns n. */
+int ev_prism_unwrap(const ev_tissue *t, int c, const double *pos, const double *basal, double *a, double *b,
+                    double origin[2]);
+
+#endif

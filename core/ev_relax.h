@@ -1,0 +1,104 @@
+/* ev_relax — the relaxer's driver: one tissue state, its control value, its
+ * relaxation, observables and quasistatic sweeps with bisection refinement
+ * (DESIGN §2.2-2.3; the tool epivae-relax3d is a thin layer over this).
+ *
+ * Models: EV_MODEL_VAE, the 3D prism energy of ev_vae (in-plane vertex
+ * positions, basal positions in asymmetric mode, the height h and, with
+ * free_box, the isotropic box scale are the unknowns); EV_MODEL_PROJECTED,
+ * the 2D-projected model of ev_projected (box of area N fixed, unit mean
+ * cell area).
+ *
+ * Controls: EV_CONTROL_XI — the nominal aspect ratio xi = (box area/N)^(3/2);
+ * in 3D the box, the positions (apical and basal) are rescaled isotropically
+ * and affinely to it and h by the inverse area ratio (volume kept); in the
+ * projected model it sets p0 by Eq. 5. EV_CONTROL_P0 (projected only) — p0
+ * directly. EV_CONTROL_GAMMA — the lateral tension (at the fixed xi of the
+ * parameters; projected: p0 follows Eq. 5).
+ *
+ * Unknowns seen by the minimizer (and by its max force): vertex positions as
+ * 2-vectors; the height as x_h = h sqrt(nv) and the log box scale as
+ * x_s = ln(lambda) sqrt(nv), so that their forces are dW/dh / sqrt(nv) and
+ * dW/dln(lambda) / sqrt(nv) (a collective coordinate moved with the mean
+ * vertex mobility; this keeps its stiffness comparable to a vertex's).
+ *
+ * Topology is fixed: no T1 transitions. */
+#ifndef EV_RELAX_H
+#define EV_RELAX_H
+
+#include "ev_minimize.h"
+#include "ev_sweep_io.h"
+#include "ev_tissue.h"
+#include "ev_vae.h"
+
+enum ev_relax_model { EV_MODEL_VAE = 0, EV_MODEL_PROJECTED };
+enum ev_relax_control { EV_CONTROL_XI = 0, EV_CONTROL_P0, EV_CONTROL_GAMMA };
+
+typedef struct ev_relax_params {
+    int model;           /* EV_MODEL_VAE or EV_MODEL_PROJECTED */
+    ev_vae_params vae;   /* 3D energy; S0 and gamma also set p0 and W of the projected model */
+    double kA;           /* projected area modulus */
+    int free_box;        /* 3D: also minimize over the isotropic box scale (zero in-plane pressure) */
+    double xi;           /* starting / fixed xi (gamma control); NAN = 1 */
+    int method;          /* ev_minimize method */
+    ev_minimize_opts mopts;
+    double ftol;         /* convergence: max force <= ftol */
+    long max_steps;      /* iteration cap per state */
+    double threshold;    /* compatible when |<p> - p0| <= threshold */
+    double perturb;      /* random displacement amplitude (0 = none), see ev_relax_perturb */
+    unsigned long seed;  /* its mt19937 seed */
+    int perturb_once;    /* 1: perturb the first state only; 0: before every relaxation of a sweep */
+} ev_relax_params;
+
+typedef struct ev_relax ev_relax;
+
+/* Copy input, rescale it (projected: unit mean area; 3D: to xi, h = 1/A) and
+ * allocate the minimizer. NULL on failure (message set). */
+ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p);
+void ev_relax_free(ev_relax *r); /* NULL is a no-op */
+
+/* Displace every coordinate (apical, and basal independently in asymmetric
+ * mode) by a uniform random amount in [-eps, eps] * sqrt(box area/N), eps =
+ * params perturb, drawn from the one mt19937 stream seeded with params seed
+ * at alloc (so a sweep is reproducible). ev_relax_sweep calls it before every
+ * relaxation (or before the first only, with perturb_once): a perfect lattice
+ * is a stationary point also where it is unstable, and a state relaxed in the
+ * rigid regime is perfect again. */
+int ev_relax_perturb(ev_relax *r);
+
+/* Apply a control value (see above). EV_EINVAL if it is out of domain. */
+int ev_relax_set_control(ev_relax *r, int control, double value);
+
+/* Relax the current state. converged, max_force, iterations receive the
+ * outcome (a state stopped at max_steps, or stalled, has *converged = 0).
+ * *stalled (may be NULL) = 1 when the method stopped making progress. */
+int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iterations, int *stalled);
+
+/* Fill row from the current state (the outcome fields are left alone). */
+int ev_relax_observe(ev_relax *r, int control, double value, ev_sweep_row *row);
+
+/* Put the state of a row back (box, positions, height). */
+int ev_relax_restore(ev_relax *r, const ev_sweep_row *row);
+
+/* The current state (box, positions, height). */
+const ev_tissue *ev_relax_tissue(const ev_relax *r);
+
+/* Energy of the current state: W (3D) or w (projected). */
+double ev_relax_energy(ev_relax *r);
+
+/* 1 if |mean_p - p0| <= threshold. */
+int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row);
+
+/* Called after every relaxed state: row just stored, stalled flag, and how
+ * many states are done (refinement states count beyond total). */
+typedef void (*ev_relax_report)(void *ctx, const ev_sweep_row *row, int stalled, int done, int total);
+
+/* Quasistatic sweep over values[n] (each state starts from the previous
+ * relaxed one), rows appended to out. With refine_tol > 0 each pair of
+ * neighbours classified differently (ev_relax_compatible) is bisected,
+ * continuing from the neighbour earlier in sweep order, until the crossing is
+ * bracketed within refine_tol; those rows have refined = 1. Finally the rows
+ * are sorted into sweep order. */
+int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double refine_tol, ev_sweep *out,
+                   ev_relax_report report, void *ctx);
+
+#endif

@@ -1,0 +1,83 @@
+/* ev_sweep_io — the sweep part of the file contract (DESIGN §3, schema
+ * "epivae-sweep"; every dataset is documented in docs/FORMAT-sweep.md).
+ *
+ * A sweep is a list of rows, one relaxed state per control value, kept in
+ * memory and written in one go. Layout under /sweep (n rows, nc cells, nv
+ * vertices):
+ *   control, xi, p0, energy, w, mean_p, height, max_force, xi_measured  float64[n]
+ *   box float64[n,2]; converged, refined int32[n]; iterations int64[n]
+ *   cell_p, cell_area, cell_volume float64[n,nc]; position float64[n,nv,2]
+ *   asymmetric runs also: position_basal float64[n,nv,2],
+ *                         cell_p_basal, cell_q_apical, cell_q_basal float64[n,nc]
+ * and the input tissue under /input (ev_tissue_write). Root attributes:
+ * provenance (ev_h5_write_provenance) plus the parameters, written by the
+ * producer; the reader takes "model" and "control" from them.
+ *
+ * Ownership: an ev_sweep owns its rows and their arrays. */
+#ifndef EV_SWEEP_IO_H
+#define EV_SWEEP_IO_H
+
+#include "ev_tissue.h"
+
+#include <hdf5.h>
+
+#define EV_SWEEP_SCHEMA "epivae-sweep"
+#define EV_SWEEP_SCHEMA_VERSION 1
+
+typedef struct ev_sweep_row {
+    double control;     /* the swept value */
+    double xi;          /* nominal aspect ratio (box area/N)^(3/2) (projected: the xi that set p0; NAN for p0 sweeps) */
+    double p0;          /* preferred renormalized perimeter at this state (Eq. 5, or the swept p0) */
+    double energy;      /* total 3D energy W (projected: (w + N w0)/A; NAN without xi) */
+    double w;           /* projected energy w (3D runs: A W - N w0) */
+    double mean_p;      /* <P_k / sqrt(box area/N)> */
+    double box[2];      /* Lx, Ly */
+    double height;      /* h (projected: xi^(-2/3); NAN without xi) */
+    double max_force;   /* largest force at the end (ev_minimize_force_norm) */
+    double xi_measured; /* sqrt(box area/N)/h */
+    int converged;      /* 1: max_force <= ftol within max-steps */
+    int refined;        /* 1: added by --refine bisection */
+    long iterations;    /* minimizer iterations of this step */
+    double *cell_p;     /* [nc] P_k / sqrt(box area/N) (apical) */
+    double *cell_area;  /* [nc] apical in-plane area A_k */
+    double *cell_volume;/* [nc] V_k (projected: NAN, V = 1 by construction) */
+    double *position;   /* [nv][2] apical positions */
+    double *position_basal; /* [nv][2] or NULL */
+    double *cell_p_basal;   /* [nc] basal P_k / sqrt(box area/N), asymmetric only */
+    double *cell_q_apical;  /* [nc] apical P/sqrt(A) with the cell's own apical area, asymmetric only */
+    double *cell_q_basal;   /* [nc] basal P/sqrt(A), asymmetric only */
+} ev_sweep_row;
+
+typedef struct ev_sweep {
+    int nc, nv;
+    int asymmetric;     /* rows carry basal arrays */
+    int n, cap;         /* rows in use, allocated */
+    ev_sweep_row *rows;
+    char model[32];     /* "vae" or "projected" (reader: root attribute model) */
+    char control[32];   /* "xi", "p0", "gamma" (reader: root attribute control) */
+} ev_sweep;
+
+ev_sweep *ev_sweep_alloc(int nc, int nv, int asymmetric);
+void ev_sweep_free(ev_sweep *s); /* NULL is a no-op */
+
+/* Append a row with its arrays allocated (zeroed); NULL on failure. The
+ * pointer is valid until the next append. */
+ev_sweep_row *ev_sweep_append(ev_sweep *s);
+
+/* Stable sort of the rows by direction * control (direction +1 or -1), so
+ * that bisection rows fall between their neighbours in sweep order. */
+void ev_sweep_sort(ev_sweep *s, int direction);
+
+/* Write the /sweep datasets under loc (the file root). */
+int ev_sweep_write(hid_t loc, const ev_sweep *s);
+
+/* Read /sweep from an open file (schema checked by the caller or by
+ * ev_sweep_load). *s is NULL on failure. */
+int ev_sweep_read(hid_t file, ev_sweep **s);
+
+/* Open path ("-" = stdin), check the schema, read the sweep and (if input is
+ * not NULL) the /input tissue. Messages are prefixed with the path. If file is
+ * not NULL the open file id is returned (caller closes), else closed. */
+int ev_sweep_load(const char *path, ev_sweep **s, ev_tissue **input, hid_t *file);
+
+#endif

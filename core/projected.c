@@ -1,0 +1,46 @@
+/* ev_projected — see ev_projected.h. */
+#include "ev_projected.h"
+
+#include "ev_geom.h"
+#include "ev_theory.h"
+
+#include <string.h>
+
+double ev_projected_energy(const ev_projected_params *p, const ev_tissue *t, const double *pos, double *g_pos)
+{
+    double xy[2 * EV_MAX_SIDES], gA[2 * EV_MAX_SIDES], gP[2 * EV_MAX_SIDES];
+    double w = 0.0;
+    if (g_pos) memset(g_pos, 0, (size_t)t->nv * 2 * sizeof *g_pos);
+    for (int c = 0; c < t->nc; c++) {
+        int n = ev_cell_unwrap(t, c, pos, xy);
+        double ox = xy[0], oy = xy[1];
+        for (int j = 0; j < n; j++) {
+            xy[2 * j] -= ox;
+            xy[2 * j + 1] -= oy;
+        }
+        double A, P;
+        if (g_pos) {
+            A = ev_polygon_area_grad(n, xy, gA);
+            P = ev_polygon_perimeter_grad(n, xy, gP);
+        } else {
+            A = ev_polygon_area(n, xy);
+            P = ev_polygon_perimeter(n, xy);
+        }
+        double dA = A - 1.0, dP = P - p->p0;
+        w += p->kA * dA * dA + dP * dP;
+        if (!g_pos) continue;
+        double cA = 2.0 * p->kA * dA, cP = 2.0 * dP;
+        const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES;
+        for (int j = 0; j < n; j++) {
+            int v = cv[j];
+            g_pos[2 * v] += cA * gA[2 * j] + cP * gP[2 * j];
+            g_pos[2 * v + 1] += cA * gA[2 * j + 1] + cP * gP[2 * j + 1];
+        }
+    }
+    return w;
+}
+
+double ev_projected_W(double w, int ncells, double xi, double S0, double gamma)
+{
+    return (w + ncells * ev_theory_w0(xi, S0, gamma)) / ev_theory_area(xi);
+}

@@ -1,0 +1,400 @@
+/* ev_relax — see ev_relax.h. */
+#include "ev_relax.h"
+
+#include "ev_error.h"
+#include "ev_projected.h"
+#include "ev_theory.h"
+
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct ev_relax {
+    ev_relax_params p;
+    ev_tissue *t;        /* the state: box, pos, pos_basal (asymmetric), height (3D) */
+    double p0, xi;       /* projected: current p0 and the xi behind it (NAN for p0 control) */
+    ev_minimize *min;
+    size_t ndof, npair;
+    size_t ib, ih, is;   /* offsets of basal block, x_h, x_s in the unknowns */
+    double sq;           /* sqrt(nv): scale of the collective unknowns */
+    double *x;           /* [ndof] unknowns */
+    double *work, *work_b, *g_pos, *g_basal; /* [nv][2] scratch */
+    double ref_box[2];   /* free box: box at lambda = 1 */
+    double *cA, *cP, *cAb, *cPb, *cV;        /* [nc] scratch for observables */
+    gsl_rng *rng;        /* perturbation stream */
+    int nrelax;          /* relaxations done (perturb_once) */
+};
+
+static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
+
+static void scale_inplane(ev_tissue *t, double lambda)
+{
+    for (int i = 0; i < 2 * t->nv; i++) {
+        t->pos[i] *= lambda;
+        if (t->pos_basal) t->pos_basal[i] *= lambda;
+    }
+    t->box[0] *= lambda;
+    t->box[1] *= lambda;
+}
+
+ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
+{
+    ev_relax *r = calloc(1, sizeof *r);
+    if (!r) {
+        ev_error_set(EV_ENOMEM, "out of memory");
+        return NULL;
+    }
+    r->p = *p;
+    r->t = ev_tissue_copy(input);
+    if (!r->t) goto fail;
+    if (!r->t->edge_v && ev_tissue_build_edges(r->t)) goto fail;
+    const int nv = r->t->nv, nc = r->t->nc;
+    const int asym = p->model == EV_MODEL_VAE && p->vae.asymmetric;
+    if (asym) {
+        if (ev_tissue_make_asymmetric(r->t)) goto fail;
+    } else {
+        free(r->t->pos_basal);
+        r->t->pos_basal = NULL;
+    }
+    r->sq = sqrt((double)nv);
+    r->p0 = NAN;
+    r->xi = p->xi;
+    if (p->model == EV_MODEL_PROJECTED) {
+        scale_inplane(r->t, sqrt(nc / box_area(r->t)));
+        r->t->height = NAN;
+        r->ndof = (size_t)2 * nv;
+        r->npair = (size_t)nv;
+    } else {
+        double xi = isfinite(p->xi) ? p->xi : 1.0;
+        double A = ev_theory_area(xi);
+        scale_inplane(r->t, sqrt(nc * A / box_area(r->t)));
+        r->t->height = 1.0 / A;
+        r->npair = (size_t)(asym ? 2 : 1) * nv;
+        r->ib = (size_t)2 * nv;
+        r->ih = 2 * r->npair;
+        r->is = r->ih + 1;
+        r->ndof = r->ih + 1 + (p->free_box ? 1 : 0);
+    }
+    size_t nv2 = (size_t)2 * nv + 1;
+    r->x = calloc(r->ndof + 1, sizeof *r->x);
+    r->work = calloc(nv2, sizeof(double));
+    r->work_b = calloc(nv2, sizeof(double));
+    r->g_pos = calloc(nv2, sizeof(double));
+    r->g_basal = calloc(nv2, sizeof(double));
+    r->cA = calloc((size_t)nc + 1, sizeof(double));
+    r->cP = calloc((size_t)nc + 1, sizeof(double));
+    r->cAb = calloc((size_t)nc + 1, sizeof(double));
+    r->cPb = calloc((size_t)nc + 1, sizeof(double));
+    r->cV = calloc((size_t)nc + 1, sizeof(double));
+    if (!r->x || !r->work || !r->work_b || !r->g_pos || !r->g_basal || !r->cA || !r->cP || !r->cAb || !r->cPb ||
+        !r->cV) {
+        ev_error_set(EV_ENOMEM, "out of memory");
+        goto fail;
+    }
+    r->min = ev_minimize_alloc(p->method, r->ndof, r->npair);
+    if (!r->min) goto fail;
+    r->rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!r->rng) {
+        ev_error_set(EV_ENOMEM, "out of memory");
+        goto fail;
+    }
+    gsl_rng_set(r->rng, p->seed);
+    return r;
+fail:
+    ev_relax_free(r);
+    return NULL;
+}
+
+void ev_relax_free(ev_relax *r)
+{
+    if (!r) return;
+    ev_tissue_free(r->t);
+    ev_minimize_free(r->min);
+    free(r->x);
+    free(r->work);
+    free(r->work_b);
+    free(r->g_pos);
+    free(r->g_basal);
+    free(r->cA);
+    free(r->cP);
+    free(r->cAb);
+    free(r->cPb);
+    free(r->cV);
+    if (r->rng) gsl_rng_free(r->rng);
+    free(r);
+}
+
+const ev_tissue *ev_relax_tissue(const ev_relax *r) { return r->t; }
+
+int ev_relax_perturb(ev_relax *r)
+{
+    gsl_rng *rng = r->rng;
+    double a = r->p.perturb * sqrt(box_area(r->t) / r->t->nc);
+    if (!(a > 0)) return EV_OK;
+    for (int i = 0; i < 2 * r->t->nv; i++) r->t->pos[i] += a * (2.0 * gsl_rng_uniform(rng) - 1.0);
+    if (r->t->pos_basal)
+        for (int i = 0; i < 2 * r->t->nv; i++) r->t->pos_basal[i] += a * (2.0 * gsl_rng_uniform(rng) - 1.0);
+    ev_tissue_wrap(r->t);
+    return EV_OK;
+}
+
+int ev_relax_set_control(ev_relax *r, int control, double value)
+{
+    if (!isfinite(value)) return ev_error_set(EV_EINVAL, "control value %g is not finite", value);
+    const int proj = r->p.model == EV_MODEL_PROJECTED;
+    switch (control) {
+    case EV_CONTROL_XI:
+        if (!(value > 0)) return ev_error_set(EV_EINVAL, "xi must be positive (got %g)", value);
+        if (proj) {
+            r->xi = value;
+            r->p0 = ev_theory_p0(value, r->p.vae.S0, r->p.vae.gamma);
+        } else {
+            double Anew = ev_theory_area(value), Aold = box_area(r->t) / r->t->nc;
+            scale_inplane(r->t, sqrt(Anew / Aold));
+            r->t->height *= Aold / Anew;
+        }
+        return EV_OK;
+    case EV_CONTROL_P0:
+        if (!proj) return ev_error_set(EV_EINVAL, "a p0 sweep needs the projected model");
+        r->p0 = value;
+        r->xi = NAN;
+        return EV_OK;
+    case EV_CONTROL_GAMMA:
+        r->p.vae.gamma = value;
+        if (proj) {
+            double xi = isfinite(r->p.xi) ? r->p.xi : 1.0;
+            r->xi = xi;
+            r->p0 = ev_theory_p0(xi, r->p.vae.S0, value);
+        }
+        return EV_OK;
+    default:
+        return ev_error_set(EV_EINVAL, "unknown control %d", control);
+    }
+}
+
+/* Unknowns <-> state. */
+static void pack(ev_relax *r)
+{
+    const ev_tissue *t = r->t;
+    memcpy(r->x, t->pos, (size_t)t->nv * 2 * sizeof *r->x);
+    if (r->p.model == EV_MODEL_PROJECTED) return;
+    if (t->pos_basal) memcpy(r->x + r->ib, t->pos_basal, (size_t)t->nv * 2 * sizeof *r->x);
+    r->x[r->ih] = t->height * r->sq;
+    if (r->p.free_box) {
+        r->x[r->is] = 0.0;
+        r->ref_box[0] = t->box[0];
+        r->ref_box[1] = t->box[1];
+    }
+}
+
+static void unpack(ev_relax *r, const double *x)
+{
+    ev_tissue *t = r->t;
+    size_t m = (size_t)t->nv * 2;
+    if (r->p.model == EV_MODEL_PROJECTED) {
+        memcpy(t->pos, x, m * sizeof *x);
+        return;
+    }
+    double lambda = r->p.free_box ? exp(x[r->is] / r->sq) : 1.0;
+    for (size_t i = 0; i < m; i++) {
+        t->pos[i] = lambda * x[i];
+        if (t->pos_basal) t->pos_basal[i] = lambda * x[r->ib + i];
+    }
+    if (r->p.free_box) {
+        t->box[0] = lambda * r->ref_box[0];
+        t->box[1] = lambda * r->ref_box[1];
+    }
+    t->height = x[r->ih] / r->sq;
+}
+
+static int fdf_projected(const double *x, double *f, double *g, void *params)
+{
+    ev_relax *r = params;
+    ev_projected_params pp = {r->p.kA, r->p0};
+    *f = ev_projected_energy(&pp, r->t, x, g);
+    return EV_OK;
+}
+
+static int fdf_vae(const double *x, double *f, double *g, void *params)
+{
+    ev_relax *r = params;
+    ev_tissue *t = r->t;
+    const size_t m = (size_t)t->nv * 2;
+    const int asym = r->p.vae.asymmetric, fb = r->p.free_box;
+    double lambda = 1.0;
+    const double *pos = x, *basal = asym ? x + r->ib : NULL;
+    if (fb) {
+        lambda = exp(x[r->is] / r->sq);
+        for (size_t i = 0; i < m; i++) {
+            r->work[i] = lambda * x[i];
+            if (asym) r->work_b[i] = lambda * x[r->ib + i];
+        }
+        pos = r->work;
+        basal = asym ? r->work_b : NULL;
+        t->box[0] = lambda * r->ref_box[0];
+        t->box[1] = lambda * r->ref_box[1];
+    }
+    double h = x[r->ih] / r->sq;
+    if (!(h > 0)) return ev_error_set(EV_ENOCONV, "the height became non-positive (%g) during minimization", h);
+    double gh = 0.0, vir = 0.0;
+    *f = ev_vae_energy(&r->p.vae, t, pos, basal, h, g, asym ? g + r->ib : NULL, &gh, fb ? &vir : NULL);
+    if (fb)
+        for (size_t i = 0; i < r->ih; i++) g[i] *= lambda;
+    g[r->ih] = gh / r->sq;
+    if (fb) g[r->is] = vir / r->sq;
+    return EV_OK;
+}
+
+int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iterations, int *stalled)
+{
+    pack(r);
+    ev_minimize_fdf fdf = r->p.model == EV_MODEL_PROJECTED ? fdf_projected : fdf_vae;
+    int st = ev_minimize_init(r->min, fdf, r, r->x, &r->p.mopts);
+    if (!st) st = ev_minimize_run(r->min, r->p.ftol, r->p.max_steps, converged);
+    unpack(r, ev_minimize_x(r->min));
+    *max_force = ev_minimize_max_force(r->min);
+    *iterations = ev_minimize_iterations(r->min);
+    if (stalled) *stalled = ev_minimize_stalled(r->min);
+    if (st) {
+        *converged = 0;
+        return st;
+    }
+    ev_tissue_wrap(r->t);
+    return EV_OK;
+}
+
+double ev_relax_energy(ev_relax *r)
+{
+    const ev_tissue *t = r->t;
+    if (r->p.model == EV_MODEL_PROJECTED) {
+        ev_projected_params pp = {r->p.kA, r->p0};
+        return ev_projected_energy(&pp, t, t->pos, NULL);
+    }
+    return ev_vae_energy(&r->p.vae, t, t->pos, t->pos_basal, t->height, NULL, NULL, NULL, NULL);
+}
+
+int ev_relax_observe(ev_relax *r, int control, double value, ev_sweep_row *row)
+{
+    const ev_tissue *t = r->t;
+    const int nc = t->nc, proj = r->p.model == EV_MODEL_PROJECTED;
+    const double Abar = box_area(t) / nc, sA = sqrt(Abar);
+    const double S0 = r->p.vae.S0, gamma = r->p.vae.gamma;
+    row->control = value;
+    (void)control;
+    row->box[0] = t->box[0];
+    row->box[1] = t->box[1];
+    double E = ev_relax_energy(r);
+    ev_vae_cells(&r->p.vae, t, t->pos, t->pos_basal, proj ? 1.0 : t->height, r->cA, r->cP, r->cAb, r->cPb, r->cV,
+                 NULL, NULL);
+    double sum = 0.0;
+    for (int c = 0; c < nc; c++) {
+        row->cell_p[c] = r->cP[c] / sA;
+        row->cell_area[c] = r->cA[c];
+        row->cell_volume[c] = proj ? NAN : r->cV[c];
+        sum += row->cell_p[c];
+        if (row->cell_p_basal) {
+            row->cell_p_basal[c] = r->cPb[c] / sA;
+            row->cell_q_apical[c] = r->cP[c] / sqrt(r->cA[c]);
+            row->cell_q_basal[c] = r->cPb[c] / sqrt(r->cAb[c]);
+        }
+    }
+    row->mean_p = sum / nc;
+    memcpy(row->position, t->pos, (size_t)t->nv * 2 * sizeof(double));
+    if (row->position_basal) memcpy(row->position_basal, t->pos_basal, (size_t)t->nv * 2 * sizeof(double));
+    if (proj) {
+        row->w = E;
+        row->p0 = r->p0;
+        row->xi = r->xi;
+        if (isfinite(r->xi)) {
+            row->energy = ev_projected_W(E, nc, r->xi, S0, gamma);
+            row->height = 1.0 / ev_theory_area(r->xi);
+            row->xi_measured = r->xi;
+        } else {
+            row->energy = row->height = row->xi_measured = NAN;
+        }
+    } else {
+        double xi = pow(Abar, 1.5);
+        row->energy = E;
+        row->xi = xi;
+        row->p0 = ev_theory_p0(xi, S0, gamma);
+        row->w = Abar * E - nc * ev_theory_w0(xi, S0, gamma);
+        row->height = t->height;
+        row->xi_measured = sA / t->height;
+    }
+    return EV_OK;
+}
+
+int ev_relax_restore(ev_relax *r, const ev_sweep_row *row)
+{
+    ev_tissue *t = r->t;
+    t->box[0] = row->box[0];
+    t->box[1] = row->box[1];
+    memcpy(t->pos, row->position, (size_t)t->nv * 2 * sizeof(double));
+    if (t->pos_basal && row->position_basal)
+        memcpy(t->pos_basal, row->position_basal, (size_t)t->nv * 2 * sizeof(double));
+    if (r->p.model == EV_MODEL_VAE) t->height = row->height;
+    return EV_OK;
+}
+
+int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row)
+{
+    return fabs(row->mean_p - row->p0) <= p->threshold;
+}
+
+/* Relax at value and append the row. */
+static int step(ev_relax *r, int control, double value, int refined, ev_sweep *out, int *stalled)
+{
+    int st = ev_relax_set_control(r, control, value);
+    if (st) return st;
+    if (r->p.perturb > 0 && (!r->p.perturb_once || r->nrelax == 0) && (st = ev_relax_perturb(r))) return st;
+    r->nrelax++;
+    int conv;
+    double fmax;
+    long it;
+    st = ev_relax_minimize(r, &conv, &fmax, &it, stalled);
+    if (st) return st;
+    ev_sweep_row *row = ev_sweep_append(out);
+    if (!row) return EV_ENOMEM;
+    row->converged = conv;
+    row->max_force = fmax;
+    row->iterations = it;
+    row->refined = refined;
+    return ev_relax_observe(r, control, value, row);
+}
+
+int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double refine_tol, ev_sweep *out,
+                   ev_relax_report report, void *ctx)
+{
+    int st, stalled = 0, done = 0;
+    int base = out->n;
+    int dir = (n > 1 && values[n - 1] < values[0]) ? -1 : 1;
+    for (int i = 0; i < n; i++) {
+        if ((st = step(r, control, values[i], 0, out, &stalled))) return st;
+        if (report) report(ctx, &out->rows[out->n - 1], stalled, ++done, n);
+    }
+    if (refine_tol > 0) {
+        for (int i = base; i + 1 < base + n; i++) {
+            int c_lo = ev_relax_compatible(&r->p, &out->rows[i]);
+            if (c_lo == ev_relax_compatible(&r->p, &out->rows[i + 1])) continue;
+            double lo = out->rows[i].control, hi = out->rows[i + 1].control;
+            int lo_row = i;
+            while (fabs(hi - lo) > refine_tol) {
+                double mid = 0.5 * (lo + hi);
+                if ((st = ev_relax_restore(r, &out->rows[lo_row]))) return st;
+                if ((st = step(r, control, mid, 1, out, &stalled))) return st;
+                int k = out->n - 1;
+                if (report) report(ctx, &out->rows[k], stalled, ++done, n);
+                if (ev_relax_compatible(&r->p, &out->rows[k]) == c_lo) {
+                    lo = mid;
+                    lo_row = k;
+                } else {
+                    hi = mid;
+                }
+            }
+        }
+        ev_sweep_sort(out, dir);
+    }
+    /* leave the state at the last sweep value */
+    return EV_OK;
+}

@@ -1,0 +1,326 @@
+/* ev_sweep_io — see ev_sweep_io.h. */
+#include "ev_sweep_io.h"
+
+#include "ev_error.h"
+#include "ev_h5.h"
+#include "ev_tissue_io.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void row_free(ev_sweep_row *r)
+{
+    free(r->cell_p);
+    free(r->cell_area);
+    free(r->cell_volume);
+    free(r->position);
+    free(r->position_basal);
+    free(r->cell_p_basal);
+    free(r->cell_q_apical);
+    free(r->cell_q_basal);
+}
+
+ev_sweep *ev_sweep_alloc(int nc, int nv, int asymmetric)
+{
+    ev_sweep *s = calloc(1, sizeof *s);
+    if (!s) {
+        ev_error_set(EV_ENOMEM, "out of memory");
+        return NULL;
+    }
+    s->nc = nc;
+    s->nv = nv;
+    s->asymmetric = asymmetric;
+    return s;
+}
+
+void ev_sweep_free(ev_sweep *s)
+{
+    if (!s) return;
+    for (int i = 0; i < s->n; i++) row_free(&s->rows[i]);
+    free(s->rows);
+    free(s);
+}
+
+ev_sweep_row *ev_sweep_append(ev_sweep *s)
+{
+    if (s->n == s->cap) {
+        int cap = s->cap ? 2 * s->cap : 16;
+        ev_sweep_row *r = realloc(s->rows, (size_t)cap * sizeof *r);
+        if (!r) goto fail;
+        s->rows = r;
+        s->cap = cap;
+    }
+    ev_sweep_row *r = &s->rows[s->n];
+    memset(r, 0, sizeof *r);
+    size_t nc = (size_t)s->nc + 1, nv2 = (size_t)s->nv * 2 + 1;
+    r->cell_p = calloc(nc, sizeof(double));
+    r->cell_area = calloc(nc, sizeof(double));
+    r->cell_volume = calloc(nc, sizeof(double));
+    r->position = calloc(nv2, sizeof(double));
+    int ok = r->cell_p && r->cell_area && r->cell_volume && r->position;
+    if (s->asymmetric) {
+        r->position_basal = calloc(nv2, sizeof(double));
+        r->cell_p_basal = calloc(nc, sizeof(double));
+        r->cell_q_apical = calloc(nc, sizeof(double));
+        r->cell_q_basal = calloc(nc, sizeof(double));
+        ok = ok && r->position_basal && r->cell_p_basal && r->cell_q_apical && r->cell_q_basal;
+    }
+    if (!ok) {
+        row_free(r);
+        goto fail;
+    }
+    s->n++;
+    return r;
+fail:
+    ev_error_set(EV_ENOMEM, "out of memory storing sweep row %d", s->n);
+    return NULL;
+}
+
+void ev_sweep_sort(ev_sweep *s, int direction)
+{
+    /* insertion sort: stable, and the rows are nearly sorted already */
+    for (int i = 1; i < s->n; i++) {
+        ev_sweep_row r = s->rows[i];
+        int j = i - 1;
+        while (j >= 0 && direction * s->rows[j].control > direction * r.control) {
+            s->rows[j + 1] = s->rows[j];
+            j--;
+        }
+        s->rows[j + 1] = r;
+    }
+}
+
+/* Scalar column of the rows, by byte offset of a double field. */
+static int write_scalar(hid_t loc, const char *name, const ev_sweep *s, size_t off, double *buf)
+{
+    for (int i = 0; i < s->n; i++) buf[i] = *(const double *)((const char *)&s->rows[i] + off);
+    hsize_t d[1] = {(hsize_t)s->n};
+    return ev_h5_write_double(loc, name, 1, d, buf);
+}
+
+/* Per-cell or per-vertex array column (pointer field at off, m doubles per row). */
+static int write_block(hid_t loc, const char *name, const ev_sweep *s, size_t off, size_t m, int rank,
+                       const hsize_t *dims)
+{
+    double *buf = malloc(((size_t)s->n * m + 1) * sizeof *buf);
+    if (!buf) return ev_error_set(EV_ENOMEM, "out of memory writing %s", name);
+    for (int i = 0; i < s->n; i++) {
+        const double *src = *(double *const *)((const char *)&s->rows[i] + off);
+        memcpy(buf + (size_t)i * m, src, m * sizeof *buf);
+    }
+    int st = ev_h5_write_double(loc, name, rank, dims, buf);
+    free(buf);
+    return st;
+}
+
+#define SCALARS(X)                                                                                    \
+    X("sweep/control", control) X("sweep/xi", xi) X("sweep/p0", p0) X("sweep/energy", energy)           \
+    X("sweep/w", w) X("sweep/mean_p", mean_p) X("sweep/height", height) X("sweep/max_force", max_force) \
+    X("sweep/xi_measured", xi_measured)
+
+int ev_sweep_write(hid_t loc, const ev_sweep *s)
+{
+    int st = EV_OK;
+    size_t n = (size_t)s->n;
+    double *buf = malloc((2 * n + 1) * sizeof *buf);
+    int32_t *ib = malloc((n + 1) * sizeof *ib);
+    int64_t *lb = malloc((n + 1) * sizeof *lb);
+    if (!buf || !ib || !lb) {
+        st = ev_error_set(EV_ENOMEM, "out of memory writing the sweep");
+        goto done;
+    }
+#define W1(name, field) \
+    if (!st) st = write_scalar(loc, name, s, offsetof(ev_sweep_row, field), buf);
+    SCALARS(W1)
+#undef W1
+    hsize_t d1[1] = {n}, d2[2] = {n, 2};
+    if (st) goto done;
+    for (size_t i = 0; i < n; i++) {
+        buf[2 * i] = s->rows[i].box[0];
+        buf[2 * i + 1] = s->rows[i].box[1];
+    }
+    if ((st = ev_h5_write_double(loc, "sweep/box", 2, d2, buf))) goto done;
+    for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].converged;
+    if ((st = ev_h5_write_int32(loc, "sweep/converged", 1, d1, ib))) goto done;
+    for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].refined;
+    if ((st = ev_h5_write_int32(loc, "sweep/refined", 1, d1, ib))) goto done;
+    for (size_t i = 0; i < n; i++) lb[i] = s->rows[i].iterations;
+    if ((st = ev_h5_write_int64(loc, "sweep/iterations", 1, d1, lb))) goto done;
+    hsize_t dc[2] = {n, (hsize_t)s->nc}, dv[3] = {n, (hsize_t)s->nv, 2};
+    size_t nc = (size_t)s->nc, nv2 = (size_t)s->nv * 2;
+    if ((st = write_block(loc, "sweep/cell_p", s, offsetof(ev_sweep_row, cell_p), nc, 2, dc))) goto done;
+    if ((st = write_block(loc, "sweep/cell_area", s, offsetof(ev_sweep_row, cell_area), nc, 2, dc))) goto done;
+    if ((st = write_block(loc, "sweep/cell_volume", s, offsetof(ev_sweep_row, cell_volume), nc, 2, dc))) goto done;
+    if ((st = write_block(loc, "sweep/position", s, offsetof(ev_sweep_row, position), nv2, 3, dv))) goto done;
+    if (s->asymmetric) {
+        if ((st = write_block(loc, "sweep/position_basal", s, offsetof(ev_sweep_row, position_basal), nv2, 3, dv)))
+            goto done;
+        if ((st = write_block(loc, "sweep/cell_p_basal", s, offsetof(ev_sweep_row, cell_p_basal), nc, 2, dc))) goto done;
+        if ((st = write_block(loc, "sweep/cell_q_apical", s, offsetof(ev_sweep_row, cell_q_apical), nc, 2, dc)))
+            goto done;
+        if ((st = write_block(loc, "sweep/cell_q_basal", s, offsetof(ev_sweep_row, cell_q_basal), nc, 2, dc))) goto done;
+    }
+done:
+    free(buf);
+    free(ib);
+    free(lb);
+    return st;
+}
+
+/* Read a float dataset that must have exactly the given shape. */
+static int read_shaped(hid_t f, const char *name, int rank, const hsize_t *want, double **data)
+{
+    hsize_t dims[3];
+    int st = ev_h5_read_double(f, name, rank, dims, data);
+    if (st) return st;
+    for (int i = 0; i < rank; i++)
+        if (dims[i] != want[i]) {
+            free(*data);
+            *data = NULL;
+            return ev_error_set(EV_EFORMAT, "%s has a shape inconsistent with sweep/control (axis %d: %llu, expected %llu)",
+                                name, i, (unsigned long long)dims[i], (unsigned long long)want[i]);
+        }
+    return EV_OK;
+}
+
+int ev_sweep_read(hid_t file, ev_sweep **out)
+{
+    *out = NULL;
+    ev_sweep *s = NULL;
+    double *col = NULL, *blk = NULL;
+    int64_t *ic = NULL;
+    hsize_t dims[3];
+    int st;
+    if ((st = ev_h5_read_double(file, "sweep/control", 1, dims, &col))) return st;
+    hsize_t n = dims[0];
+    free(col);
+    col = NULL;
+    if ((st = ev_h5_read_double(file, "sweep/cell_p", 2, dims, &blk))) return st;
+    hsize_t nc = dims[1];
+    free(blk);
+    blk = NULL;
+    if (dims[0] != n) return ev_error_set(EV_EFORMAT, "sweep/cell_p has %llu rows, sweep/control %llu",
+                                          (unsigned long long)dims[0], (unsigned long long)n);
+    if ((st = ev_h5_read_double(file, "sweep/position", 3, dims, &blk))) return st;
+    hsize_t nv = dims[1];
+    free(blk);
+    blk = NULL;
+    if (dims[0] != n || dims[2] != 2)
+        return ev_error_set(EV_EFORMAT, "sweep/position has shape [%llu,%llu,%llu], expected [%llu,nv,2]",
+                            (unsigned long long)dims[0], (unsigned long long)dims[1], (unsigned long long)dims[2],
+                            (unsigned long long)n);
+    int asym = ev_h5_exists(file, "sweep/position_basal");
+    s = ev_sweep_alloc((int)nc, (int)nv, asym);
+    if (!s) return EV_ENOMEM;
+    for (hsize_t i = 0; i < n; i++)
+        if (!ev_sweep_append(s)) {
+            st = EV_ENOMEM;
+            goto fail;
+        }
+    hsize_t d1[1] = {n}, d2[2] = {n, 2}, dc[2] = {n, nc}, dv[3] = {n, nv, 2};
+#define R1(name, field)                                                                  \
+    if ((st = read_shaped(file, name, 1, d1, &col))) goto fail;                          \
+    for (hsize_t i = 0; i < n; i++) s->rows[i].field = col[i];                           \
+    free(col);                                                                           \
+    col = NULL;
+    SCALARS(R1)
+#undef R1
+    if ((st = read_shaped(file, "sweep/box", 2, d2, &col))) goto fail;
+    for (hsize_t i = 0; i < n; i++) {
+        s->rows[i].box[0] = col[2 * i];
+        s->rows[i].box[1] = col[2 * i + 1];
+    }
+    free(col);
+    col = NULL;
+    const char *inames[3] = {"sweep/converged", "sweep/refined", "sweep/iterations"};
+    for (int k = 0; k < 3; k++) {
+        if ((st = ev_h5_read_int64(file, inames[k], 1, dims, &ic))) goto fail;
+        if (dims[0] != n) {
+            st = ev_error_set(EV_EFORMAT, "%s has %llu rows, expected %llu", inames[k], (unsigned long long)dims[0],
+                              (unsigned long long)n);
+            goto fail;
+        }
+        for (hsize_t i = 0; i < n; i++) {
+            if (k == 0) s->rows[i].converged = (int)ic[i];
+            else if (k == 1) s->rows[i].refined = (int)ic[i];
+            else s->rows[i].iterations = (long)ic[i];
+        }
+        free(ic);
+        ic = NULL;
+    }
+    struct {
+        const char *name;
+        size_t off;
+        int rank;
+        const hsize_t *d;
+        size_t m;
+        int asym_only;
+    } blocks[] = {
+        {"sweep/cell_p", offsetof(ev_sweep_row, cell_p), 2, dc, nc, 0},
+        {"sweep/cell_area", offsetof(ev_sweep_row, cell_area), 2, dc, nc, 0},
+        {"sweep/cell_volume", offsetof(ev_sweep_row, cell_volume), 2, dc, nc, 0},
+        {"sweep/position", offsetof(ev_sweep_row, position), 3, dv, 2 * nv, 0},
+        {"sweep/position_basal", offsetof(ev_sweep_row, position_basal), 3, dv, 2 * nv, 1},
+        {"sweep/cell_p_basal", offsetof(ev_sweep_row, cell_p_basal), 2, dc, nc, 1},
+        {"sweep/cell_q_apical", offsetof(ev_sweep_row, cell_q_apical), 2, dc, nc, 1},
+        {"sweep/cell_q_basal", offsetof(ev_sweep_row, cell_q_basal), 2, dc, nc, 1},
+    };
+    for (size_t k = 0; k < sizeof blocks / sizeof blocks[0]; k++) {
+        if (blocks[k].asym_only && !asym) continue;
+        if ((st = read_shaped(file, blocks[k].name, blocks[k].rank, blocks[k].d, &blk))) goto fail;
+        for (hsize_t i = 0; i < n; i++) {
+            double *dst = *(double **)((char *)&s->rows[i] + blocks[k].off);
+            memcpy(dst, blk + i * blocks[k].m, blocks[k].m * sizeof *blk);
+        }
+        free(blk);
+        blk = NULL;
+    }
+    if (H5Aexists(file, "model") > 0 && (st = ev_h5_attr_read_string(file, "model", s->model, sizeof s->model)))
+        goto fail;
+    if (H5Aexists(file, "control") > 0 &&
+        (st = ev_h5_attr_read_string(file, "control", s->control, sizeof s->control)))
+        goto fail;
+    *out = s;
+    return EV_OK;
+fail:
+    free(col);
+    free(blk);
+    free(ic);
+    ev_sweep_free(s);
+    return st;
+}
+
+int ev_sweep_load(const char *path, ev_sweep **s, ev_tissue **input, hid_t *file)
+{
+    *s = NULL;
+    if (input) *input = NULL;
+    if (file) *file = H5I_INVALID_HID;
+    const char *name = strcmp(path, "-") == 0 ? "<stdin>" : path;
+    hid_t f;
+    int st = ev_h5_open_read(path, &f);
+    if (st) return ev_error_prefix(st, "%s", name);
+    if ((st = ev_h5_check_schema(f, EV_SWEEP_SCHEMA, NULL)) || (st = ev_sweep_read(f, s))) goto fail;
+    if (input) {
+        hid_t g = H5Gopen2(f, "input", H5P_DEFAULT);
+        if (g < 0) {
+            st = ev_error_set(EV_EFORMAT, "no /input group (the tissue the sweep started from)");
+            goto fail;
+        }
+        st = ev_tissue_read(g, input);
+        H5Gclose(g);
+        if (st) {
+            ev_error_prefix(st, "input");
+            goto fail;
+        }
+    }
+    if (file) *file = f;
+    else H5Fclose(f);
+    return EV_OK;
+fail:
+    ev_sweep_free(*s);
+    *s = NULL;
+    H5Fclose(f);
+    return ev_error_prefix(st, "%s", name);
+}

@@ -1,0 +1,124 @@
+/* ev_vae — see ev_vae.h. */
+#include "ev_vae.h"
+
+#include "ev_geom.h"
+#include "ev_prism.h"
+
+#include <math.h>
+#include <string.h>
+
+static inline int use_general(const ev_vae_params *p) { return p->asymmetric || p->general; }
+
+double ev_vae_energy(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
+                     double *g_pos, double *g_basal, double *g_h, double *virial)
+{
+    const int asym = p->asymmetric;
+    const int grad = g_pos || g_basal || g_h || virial;
+    if (g_pos) memset(g_pos, 0, (size_t)t->nv * 2 * sizeof *g_pos);
+    if (g_basal && asym) memset(g_basal, 0, (size_t)t->nv * 2 * sizeof *g_basal);
+    double W = 0.0, gh = 0.0, vir = 0.0;
+    double a[2 * EV_MAX_SIDES], b[2 * EV_MAX_SIDES], gA[2 * EV_MAX_SIDES], gP[2 * EV_MAX_SIDES];
+    ev_prism_cell pc;
+    for (int c = 0; c < t->nc; c++) {
+        const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES;
+        int n;
+        if (!use_general(p)) {
+            /* closed-form right prism */
+            n = ev_cell_unwrap(t, c, pos, a);
+            double ox = a[0], oy = a[1];
+            for (int j = 0; j < n; j++) {
+                a[2 * j] -= ox;
+                a[2 * j + 1] -= oy;
+            }
+            double A = grad ? ev_polygon_area_grad(n, a, gA) : ev_polygon_area(n, a);
+            double P = grad ? ev_polygon_perimeter_grad(n, a, gP) : ev_polygon_perimeter(n, a);
+            double V = A * h, S = 2.0 * A + P * h, L = P * h;
+            double dV = V - 1.0, dS = S - p->S0, dP = P - p->L0;
+            W += p->kV * dV * dV + dS * dS - 0.5 * p->gamma * L + (p->kP != 0.0 ? p->kP * dP * dP : 0.0);
+            if (!grad) continue;
+            double cV = 2.0 * p->kV * dV, cS = 2.0 * dS;
+            double cA = cV * h + 2.0 * cS;
+            double cP = cS * h - 0.5 * p->gamma * h + (p->kP != 0.0 ? 2.0 * p->kP * dP : 0.0);
+            gh += cV * A + cS * P - 0.5 * p->gamma * P;
+            vir += cA * 2.0 * A + cP * P;
+            if (g_pos)
+                for (int j = 0; j < n; j++) {
+                    int v = cv[j];
+                    g_pos[2 * v] += cA * gA[2 * j] + cP * gP[2 * j];
+                    g_pos[2 * v + 1] += cA * gA[2 * j + 1] + cP * gP[2 * j + 1];
+                }
+            continue;
+        }
+        /* SM I geometry */
+        n = ev_prism_unwrap(t, c, pos, asym ? basal : NULL, a, b, NULL);
+        ev_prism_cell_eval(n, a, b, h, grad, &pc);
+        double P = (grad && p->kP != 0.0) ? ev_polygon_perimeter_grad(n, a, gP) : ev_polygon_perimeter(n, a);
+        double dV = pc.V - 1.0, dS = pc.S - p->S0, dP = P - p->L0;
+        W += p->kV * dV * dV + dS * dS - 0.5 * p->gamma * pc.A_lat + (p->kP != 0.0 ? p->kP * dP * dP : 0.0);
+        if (!grad) continue;
+        double cV = 2.0 * p->kV * dV, cS = 2.0 * dS, cL = -0.5 * p->gamma, cP = 2.0 * p->kP * dP;
+        for (int i = 0; i < 2 * n; i++) {
+            double G[3];
+            for (int k = 0; k < 3; k++) G[k] = cV * pc.gV[3 * i + k] + cS * pc.gS[3 * i + k] + cL * pc.gL[3 * i + k];
+            int j = i < n ? i : i - n;
+            if (i < n && p->kP != 0.0) {
+                G[0] += cP * gP[2 * j];
+                G[1] += cP * gP[2 * j + 1];
+            }
+            const double *r = i < n ? a + 2 * j : b + 2 * j;
+            vir += G[0] * r[0] + G[1] * r[1];
+            int v = cv[j];
+            if (i < n) {
+                gh += G[2];
+                if (g_pos) {
+                    g_pos[2 * v] += G[0];
+                    g_pos[2 * v + 1] += G[1];
+                }
+            } else if (asym) {
+                if (g_basal) {
+                    g_basal[2 * v] += G[0];
+                    g_basal[2 * v + 1] += G[1];
+                }
+            } else if (g_pos) {
+                g_pos[2 * v] += G[0];
+                g_pos[2 * v + 1] += G[1];
+            }
+        }
+    }
+    if (p->kh != 0.0) {
+        double dh = h - p->h0;
+        W += t->nc * p->kh * dh * dh;
+        gh += 2.0 * t->nc * p->kh * dh;
+    }
+    if (g_h) *g_h = gh;
+    if (virial) *virial = vir;
+    return W;
+}
+
+void ev_vae_cells(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
+                  double *A_ap, double *P_ap, double *A_bas, double *P_bas, double *V, double *S, double *A_lat)
+{
+    double a[2 * EV_MAX_SIDES], b[2 * EV_MAX_SIDES];
+    ev_prism_cell pc;
+    const double *bp = p->asymmetric ? basal : NULL;
+    for (int c = 0; c < t->nc; c++) {
+        int n = ev_prism_unwrap(t, c, pos, bp, a, b, NULL);
+        double Aa = ev_polygon_area(n, a), Pa = ev_polygon_perimeter(n, a);
+        double Ab = ev_polygon_area(n, b), Pb = ev_polygon_perimeter(n, b);
+        if (A_ap) A_ap[c] = Aa;
+        if (P_ap) P_ap[c] = Pa;
+        if (A_bas) A_bas[c] = Ab;
+        if (P_bas) P_bas[c] = Pb;
+        if (!(V || S || A_lat)) continue;
+        if (use_general(p)) {
+            ev_prism_cell_eval(n, a, b, h, 0, &pc);
+        } else {
+            pc.V = Aa * h;
+            pc.S = 2.0 * Aa + Pa * h;
+            pc.A_lat = Pa * h;
+        }
+        if (V) V[c] = pc.V;
+        if (S) S[c] = pc.S;
+        if (A_lat) A_lat[c] = pc.A_lat;
+    }
+}
