@@ -3,8 +3,10 @@
  * error printing off and report through ev_error (messages name the object;
  * callers prefix the file name with ev_error_prefix).
  *
- * Datasets are written contiguous, without object timestamps, so that the
- * same data give the same bytes. */
+ * Files are written in the HDF5 1.10 format (checksummed metadata); datasets
+ * in chunks of at most 1 MiB with Fletcher-32 checksums, so a damaged file is
+ * refused rather than misread; no object timestamps, so the same data give
+ * the same bytes. */
 #ifndef EV_H5_H
 #define EV_H5_H
 

@@ -62,7 +62,9 @@ int ev_tissue_build_edges(ev_tissue *t);
  * finite, indices in range, 3 <= sides <= EV_MAX_SIDES, no repeated vertex in a
  * cell, every edge in exactly two cells with opposite orientation, every edge
  * shorter than half the box, V - E + F = 0, every cell counter-clockwise with
- * positive area, cell areas summing to the box area (rel. 1e-8), and (if
+ * positive area and simple (no self-intersection), the interior angles of the
+ * cells around every vertex summing to 2 pi (no overlap, no gap), cell areas
+ * summing to the box area (rel. 1e-8), and (if
  * present) derived edge arrays consistent with the cells. EV_ETOPOLOGY + message. */
 int ev_tissue_validate(const ev_tissue *t);
 

@@ -98,6 +98,9 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
     hid_t fcpl = make_fcpl(), fapl = H5Pcreate(H5P_FILE_ACCESS);
     if (fcpl < 0 || fapl < 0) goto fail_h5;
     H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
+    /* 1.10 format: checksummed superblock, object headers and chunk indexes,
+     * so that damaged files are refused instead of misread. */
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
     if (strcmp(path, "-") == 0) {
         if (H5Pset_fapl_core(fapl, 1 << 20, 0) < 0) goto fail_h5;
         out->file = H5Fcreate("epivae-stdout.h5", H5F_ACC_TRUNC, fcpl, fapl);
@@ -241,12 +244,31 @@ static int write_dataset(hid_t loc, const char *name, int rank, const hsize_t *d
     if (H5Lexists(loc, name, H5P_DEFAULT) > 0) H5Ldelete(loc, name, H5P_DEFAULT);
     hid_t space = H5Screate_simple(rank, dims, NULL);
     hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    if (dcpl >= 0) H5Pset_obj_track_times(dcpl, 0);
+    hsize_t total = 1;
+    for (int i = 0; i < rank; i++) total *= dims[i];
+    if (dcpl >= 0) {
+        H5Pset_obj_track_times(dcpl, 0);
+        if (total > 0 && rank <= 8) {
+            /* Chunks of at most ~1 MiB, each with a Fletcher-32 checksum. */
+            hsize_t chunk[8];
+            size_t el = H5Tget_size(file_type);
+            for (int i = 0; i < rank; i++) chunk[i] = dims[i];
+            for (int i = 0; i < rank; i++) {
+                hsize_t bytes = el;
+                for (int k = 0; k < rank; k++) bytes *= chunk[k];
+                while (bytes > ((hsize_t)1 << 20) && chunk[i] > 1) {
+                    chunk[i] = (chunk[i] + 1) / 2;
+                    bytes = el;
+                    for (int k = 0; k < rank; k++) bytes *= chunk[k];
+                }
+            }
+            H5Pset_chunk(dcpl, rank, chunk);
+            H5Pset_fletcher32(dcpl);
+        }
+    }
     hid_t d = (space >= 0 && dcpl >= 0)
                   ? H5Dcreate2(loc, name, file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT)
                   : H5I_INVALID_HID;
-    hsize_t total = 1;
-    for (int i = 0; i < rank; i++) total *= dims[i];
     if (d < 0 || (total > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
         st = ev_error_set(EV_EIO, "cannot write dataset %s (disk full?)", name);
     if (d >= 0) H5Dclose(d);

@@ -9,6 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 ev_tissue *ev_tissue_alloc(int nv, int nc)
 {
     if (nv < 0 || nc < 0) {
@@ -305,6 +309,24 @@ static int validate_positions(const ev_tissue *t, const double *p, const char *w
     return EV_OK;
 }
 
+/* 1 if no two non-adjacent sides of the polygon intersect. */
+static int polygon_is_simple(int n, const double *xy)
+{
+    for (int i = 0; i < n; i++) {
+        const double *a = xy + 2 * i, *b = xy + 2 * ((i + 1) % n);
+        for (int j = i + 2; j < n; j++) {
+            if (i == 0 && j == n - 1) continue;
+            const double *c = xy + 2 * j, *d = xy + 2 * ((j + 1) % n);
+            double d1 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+            double d2 = (b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]);
+            double d3 = (d[0] - c[0]) * (a[1] - c[1]) - (d[1] - c[1]) * (a[0] - c[0]);
+            double d4 = (d[0] - c[0]) * (b[1] - c[1]) - (d[1] - c[1]) * (b[0] - c[0]);
+            if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 * d2 != 0 && d3 * d4 != 0) return 0;
+        }
+    }
+    return 1;
+}
+
 static int validate_geometry(const ev_tissue *t, const double *p, const char *which)
 {
     if (!p) return EV_OK;
@@ -320,12 +342,35 @@ static int validate_geometry(const ev_tissue *t, const double *p, const char *wh
         }
     }
     double sum = 0.0;
-    for (int c = 0; c < t->nc; c++) {
-        double a = ev_cell_area(t, c, p);
+    double *angle = calloc((size_t)t->nv + 1, sizeof *angle);
+    if (!angle) return ev_error_set(EV_ENOMEM, "out of memory validating");
+    int st = EV_OK;
+    for (int c = 0; c < t->nc && !st; c++) {
+        double xy[2 * EV_MAX_SIDES];
+        int n = ev_cell_unwrap(t, c, p, xy);
+        double a = ev_polygon_area(n, xy);
         if (!(a > 0.0))
-            return ev_error_set(EV_ETOPOLOGY, "%s polygon of cell %d is not counter-clockwise (area %g)", which, c, a);
+            st = ev_error_set(EV_ETOPOLOGY, "%s polygon of cell %d is not counter-clockwise (area %g)", which, c, a);
+        else if (!polygon_is_simple(n, xy))
+            st = ev_error_set(EV_ETOPOLOGY, "%s polygon of cell %d intersects itself", which, c);
         sum += a;
+        for (int j = 0; j < n && !st; j++) {
+            /* Interior angle at vertex j of a CCW polygon, in (0, 2 pi). */
+            int jp = (j + n - 1) % n, jn = (j + 1) % n;
+            double ux = xy[2 * jn] - xy[2 * j], uy = xy[2 * jn + 1] - xy[2 * j + 1];
+            double wx = xy[2 * jp] - xy[2 * j], wy = xy[2 * jp + 1] - xy[2 * j + 1];
+            double ang = atan2(ux * wy - uy * wx, ux * wx + uy * wy);
+            if (ang <= 0) ang += 2 * M_PI;
+            angle[t->cell_v[(size_t)c * EV_MAX_SIDES + j]] += ang;
+        }
     }
+    /* Cells around every vertex fill the full angle exactly once: no overlap. */
+    for (int v = 0; v < t->nv && !st; v++)
+        if (fabs(angle[v] - 2 * M_PI) > 1e-6)
+            st = ev_error_set(EV_ETOPOLOGY, "%s cells around vertex %d overlap or leave a gap (angles sum to %.6g pi)",
+                              which, v, angle[v] / M_PI);
+    free(angle);
+    if (st) return st;
     double box_area = t->box[0] * t->box[1];
     if (fabs(sum - box_area) > 1e-8 * box_area)
         return ev_error_set(EV_ETOPOLOGY, "%s cell areas sum to %.12g, box area is %.12g: cells overlap or leave gaps",

@@ -1,0 +1,6 @@
+# Hardening: damaged-input corpus against the readers (issue 6).
+write_sample = executable('write_sample', 'write_sample.c', dependencies : epivae_dep)
+check_reader = executable('check_reader', 'check_reader.c', dependencies : epivae_dep)
+test('reader_corpus', find_program('sh'),
+  args : [files('reader_corpus.sh'), write_sample, check_reader, files('make_corpus.py')],
+  env : test_env, suite : 'hardening', timeout : 300)
