@@ -357,13 +357,18 @@ static hid_t attr_create(hid_t loc, const char *name, hid_t type)
     return a;
 }
 
+/* Strings are written fixed-length (UTF-8, NUL-terminated): they then live in
+ * the checksummed object header. Variable-length strings live in the global
+ * heap, which has no checksum, and HDF5 1.10 overruns buffers reading a
+ * damaged one (found by tests/fuzz). */
 int ev_h5_attr_write_string(hid_t loc, const char *name, const char *value)
 {
     hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_size(type, strlen(value) + 1);
+    H5Tset_strpad(type, H5T_STR_NULLTERM);
     H5Tset_cset(type, H5T_CSET_UTF8);
     hid_t a = attr_create(loc, name, type);
-    int st = (a < 0 || H5Awrite(a, type, &value) < 0) ? ev_error_set(EV_EIO, "cannot write attribute %s", name) : EV_OK;
+    int st = (a < 0 || H5Awrite(a, type, value) < 0) ? ev_error_set(EV_EIO, "cannot write attribute %s", name) : EV_OK;
     if (a >= 0) H5Aclose(a);
     H5Tclose(type);
     return st;
@@ -439,6 +444,7 @@ int ev_h5_attr_read_string(hid_t loc, const char *name, char *value, size_t size
         hid_t mem = H5Tcopy(H5T_C_S1);
         H5Tset_size(mem, n ? n : 1);
         H5Tset_strpad(mem, H5T_STR_NULLTERM);
+        H5Tset_cset(mem, H5Tget_cset(type));
         if (!buf || H5Aread(a, mem, buf) < 0) st = ev_error_set(EV_EFORMAT, "cannot read attribute %s", name);
         else snprintf(value, size, "%s", buf);
         free(buf);
