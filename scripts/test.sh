@@ -6,6 +6,7 @@
 set -u
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
+bash scripts/install-deps.sh || { echo "dependency installation failed"; echo "0 passed, 1 failed"; exit 1; }
 opts=()
 build=${BUILD:-build}
 if [ "${EPIVAE_SANITIZE:-0}" = 1 ]; then
