@@ -325,9 +325,14 @@ int ev_minimize_iterate(ev_minimize *m)
         if (gst == GSL_SUCCESS) {
             m->stalls = 0;
         } else if (gst == GSL_ENOPROG || gst == GSL_CONTINUE) {
-            /* Line search made no progress: restart along steepest descent. */
+            /* No progress: start the method afresh at the current point (steepest
+             * descent, initial step size); give up after five in a row. */
             if (++m->stalls > 5) return EV_ENOCONV;
-            gsl_multimin_fdfminimizer_restart(m->gs);
+            memcpy(m->gx->data, m->x, m->n * sizeof *m->x);
+            gst = gsl_multimin_fdfminimizer_set(m->gs, &m->gf, m->gx, m->o.gsl_step, m->o.gsl_tol);
+            if (m->status) return m->status;
+            if (gst) return ev_error_set(EV_ENOCONV, "GSL minimizer restart: %s", gsl_strerror(gst));
+            gsl_sync(m);
         } else {
             return ev_error_set(EV_ENOCONV, "GSL minimizer: %s", gsl_strerror(gst));
         }

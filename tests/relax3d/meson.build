@@ -1,5 +1,5 @@
 # tests for relax3d
 mktissue = executable('mktissue', 'mktissue.c', dependencies : epivae_dep)
-foreach name : ['test_vae_grad', 'test_prism', 'test_hex_physics']
+foreach name : ['test_vae_grad', 'test_prism', 'test_hex_physics', 'test_minimizers']
   test(name, executable(name, name + '.c', dependencies : epivae_dep), env : test_env, suite : 'relax3d')
 endforeach
