@@ -142,6 +142,13 @@ int main(int argc, char **argv)
     double a = NAN, b = NAN;
     int control = -1, nsweeps = 0, method = EV_MIN_FIRE;
     const char *output = NULL, *sweep_opt = NULL;
+    /* getopt permutes argv: keep the command line as given for provenance */
+    char **cmd = malloc(((size_t)argc + 1) * sizeof *cmd);
+    if (!cmd) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return EV_EXIT_INPUT;
+    }
+    memcpy(cmd, argv, ((size_t)argc + 1) * sizeof *cmd);
     opterr = 0;
     int c;
     while ((c = getopt_long(argc, argv, ":o:", opts, NULL)) != -1) {
@@ -299,7 +306,7 @@ int main(int argc, char **argv)
     if ((st = ev_h5out_open(output, &out))) goto write_fail;
     hid_t f = out->file;
     if ((st = ev_h5_write_provenance(f, EV_SWEEP_SCHEMA, EV_SWEEP_SCHEMA_VERSION, "epivae-relax3d " EV_VERSION, argc,
-                                     argv)))
+                                     cmd)))
         goto write_fail;
 #define AS(name, v) if (!st) st = ev_h5_attr_write_string(f, name, v)
 #define AD(name, v) if (!st) st = ev_h5_attr_write_double(f, name, v)
@@ -365,5 +372,6 @@ done:
     ev_relax_free(r);
     ev_tissue_free(t);
     free(values);
+    free(cmd);
     return exit_code;
 }

@@ -1,0 +1,133 @@
+#!/bin/sh
+# Tool contract of epivae-relax3d (DESIGN §4): help/version, argument errors
+# (exit 2, one "prog: message" line, no output), bad input (exit 1, message
+# naming the file, no output), pipes, determinism, and the sweep file's
+# content (checked with Debian's python3 + h5py when present).
+set -u
+B=${EPIVAE_BUILD:?}
+R=$B/relax3d/epivae-relax3d
+MK=$B/tests/relax3d/mktissue
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+ok() { echo "ok: $*"; }
+bad() { echo "FAIL: $*"; fail=1; }
+
+"$MK" 4 4 "$T/hex.h5" || { echo "cannot make lattice"; exit 1; }
+
+"$R" --help > "$T/help" 2>&1 && grep -q "Usage" "$T/help" && ok "--help" || bad "--help"
+"$R" --version | grep -q "epivae-relax3d" && ok "--version" || bad "--version"
+
+usage_case() { # description, args...
+    d=$1; shift
+    rm -f "$T/out.h5"
+    "$R" "$@" > "$T/so" 2> "$T/se"; rc=$?
+    lines=$(grep -c "^epivae-relax3d: " "$T/se")
+    if [ $rc -eq 2 ] && [ "$lines" -eq 1 ] && [ ! -e "$T/out.h5" ] && [ ! -s "$T/so" ]; then ok "exit 2: $d"
+    else bad "$d: rc $rc, $(cat "$T/se")"; fi
+}
+H=$T/hex.h5
+O="-o $T/out.h5"
+usage_case "xi = 0" "$H" --S0 5.8 --xi 0 $O
+usage_case "xi < 0" "$H" --S0 5.8 --xi -1 $O
+usage_case "xi NaN" "$H" --S0 5.8 --xi nan $O
+usage_case "S0 NaN" "$H" --S0 NaN --xi 1 $O
+usage_case "0-step xi sweep" "$H" --S0 5.8 --xi-sweep 0.5:1:0 $O
+usage_case "0-step p0 sweep" "$H" --model projected --p0-sweep 3.6:4:0 $O
+usage_case "xi sweep through 0" "$H" --S0 5.8 --xi-sweep 0:1:5 $O
+usage_case "unknown option" "$H" --S0 5.8 --xi 1 --bogus $O
+usage_case "missing value" "$H" --S0 5.8 --xi
+usage_case "no control" "$H" --S0 5.8 $O
+usage_case "no output" "$H" --S0 5.8 --xi 1
+usage_case "no S0" "$H" --xi 1 $O
+usage_case "p0 sweep in 3D" "$H" --p0-sweep 3.6:4:5 $O
+usage_case "free box in projected" "$H" --model projected --S0 5.8 --xi 1 --free-box $O
+usage_case "kA in 3D" "$H" --S0 5.8 --xi 1 --kA 5 $O
+usage_case "two sweeps" "$H" --model projected --p0-sweep 3.6:4:5 --xi-sweep 1:2:3 $O
+usage_case "bad minimizer" "$H" --S0 5.8 --xi 1 --minimizer newton $O
+usage_case "ftol 0" "$H" --S0 5.8 --xi 1 --ftol 0 $O
+usage_case "kP without L0" "$H" --S0 5.8 --xi 1 --kP 1 $O
+
+input_case() { # description, file
+    d=$1; f=$2
+    rm -f "$T/out.h5"
+    "$R" "$f" --S0 5.8 --xi 1 -o "$T/out.h5" 2> "$T/se"; rc=$?
+    if [ $rc -eq 1 ] && grep -q "$f" "$T/se" && [ ! -e "$T/out.h5" ] && ! ls "$T" | grep -q tmp; then ok "exit 1: $d"
+    else bad "$d: rc $rc, $(cat "$T/se")"; fi
+}
+input_case "missing file" "$T/nothere.h5"
+echo "not hdf5" > "$T/garbage.h5"
+input_case "not HDF5" "$T/garbage.h5"
+head -c 3000 "$H" > "$T/trunc.h5"
+input_case "truncated" "$T/trunc.h5"
+"$R" "$H" --model projected --p0-sweep 3.7:3.8:2 -o "$T/sweep.h5" --quiet || bad "making a sweep"
+input_case "a sweep, not a tissue" "$T/sweep.h5"
+printf "" | "$R" - --S0 5.8 --xi 1 -o - > "$T/so" 2> "$T/se"; rc=$?
+[ $rc -eq 1 ] && grep -q "<stdin>" "$T/se" && [ ! -s "$T/so" ] && ok "exit 1: empty stdin" || bad "empty stdin: rc $rc $(cat "$T/se")"
+
+# pipeline, determinism
+"$MK" 4 4 - 0.02 5 < /dev/null | "$R" - --model projected --p0-sweep 3.6:4.2:13 --refine 0.01 --perturb 0.02 -o - --quiet > "$T/pipe.h5"
+[ $? -eq 0 ] && [ -s "$T/pipe.h5" ] && ok "pipeline" || bad "pipeline"
+"$MK" 4 4 "$T/d.h5" 0.02 5
+"$R" "$T/d.h5" --model projected --p0-sweep 3.6:4.2:13 --refine 0.01 --perturb 0.02 -o - --quiet > "$T/a.h5"
+"$R" "$T/d.h5" --model projected --p0-sweep 3.6:4.2:13 --refine 0.01 --perturb 0.02 -o - --quiet > "$T/b.h5"
+cmp -s "$T/a.h5" "$T/b.h5" && ok "same inputs, same bytes" || bad "output differs between identical runs"
+"$R" "$T/d.h5" --S0 5.8 --xi 0.9 --asymmetric --perturb 0.01 -o "$T/asym.h5" --quiet || bad "asymmetric run"
+"$R" "$T/d.h5" --S0 5.8 --xi 0.9 --max-steps 3 -o "$T/cap.h5" 2> "$T/se"; rc=$?
+[ $rc -eq 0 ] && grep -q "NOT converged" "$T/se" && ok "capped state warns" || bad "capped state: rc $rc $(cat "$T/se")"
+
+PY=/usr/bin/python3
+if [ -x $PY ] && $PY -c "import h5py" 2>/dev/null; then
+    $PY - "$T" <<'PYEOF' || fail=1
+import sys, h5py, numpy as np
+T = sys.argv[1]
+bad = 0
+def check(c, msg):
+    global bad
+    print(("ok: " if c else "FAIL: ") + msg)
+    bad |= (not c)
+f = h5py.File(T + "/pipe.h5", "r")
+a = f.attrs
+s = lambda x: x.decode() if isinstance(x, bytes) else str(x)
+check(s(a["schema"]) == "epivae-sweep", "schema epivae-sweep")
+check(s(a["model"]) == "projected" and s(a["control"]) == "p0", "model/control attributes")
+check(s(a["topology"]).startswith("fixed") and a["t1_transitions"] == 0, "topology attribute")
+for k in ["ftol", "max_steps", "minimizer", "threshold", "refine", "perturb", "seed", "kA", "command", "producer"]:
+    check(k in a, "attribute " + k)
+sw = f["sweep"]
+n = sw["control"].shape[0]
+nc = f["input/cells/offset"].shape[0] - 1
+nv = f["input/vertices/position"].shape[0]
+for k in ["control", "xi", "p0", "energy", "w", "mean_p", "height", "converged", "max_force", "xi_measured",
+          "iterations", "refined"]:
+    check(sw[k].shape == (n,), "/sweep/%s shape" % k)
+check(sw["box"].shape == (n, 2), "/sweep/box shape")
+for k in ["cell_p", "cell_area", "cell_volume"]:
+    check(sw[k].shape == (n, nc), "/sweep/%s shape" % k)
+check(sw["position"].shape == (n, nv, 2), "/sweep/position shape")
+c = sw["control"][:]
+check(np.all(np.diff(c) >= 0), "rows in control order")
+check(sw["refined"][:].sum() > 0 and n > 13, "refinement rows added (%d rows)" % n)
+check(np.all(sw["converged"][:] == 1), "all converged")
+check(np.allclose(sw["p0"][:], c), "p0 = control")
+box = sw["box"][:]
+Abar = box[:, 0] * box[:, 1] / nc
+check(np.allclose(sw["mean_p"][:], (sw["cell_p"][:]).mean(axis=1)), "mean_p = mean of cell_p")
+check(np.all(np.isnan(sw["energy"][:])), "energy NaN in a pure p0 sweep")
+q6 = 2**1.5 * 3**0.25
+mp = sw["mean_p"][:]
+check(np.max(np.abs(mp - np.maximum(c, q6))) < 1e-8, "<p> = max(p0, q6)")
+g = h5py.File(T + "/asym.h5", "r")["sweep"]
+for k in ["position_basal", "cell_p_basal", "cell_q_apical", "cell_q_basal"]:
+    check(k in g, "asymmetric run has /sweep/" + k)
+check(g["control"].shape == (1,), "single --xi run: one row")
+e = h5py.File(T + "/asym.h5", "r")
+check(abs(e["sweep/xi"][0] - 0.9) < 1e-12, "xi nominal recorded")
+cap = h5py.File(T + "/cap.h5", "r")["sweep"]
+check(cap["converged"][0] == 0 and cap["iterations"][0] == 3, "capped state: converged = 0, iterations = 3")
+sys.exit(1 if bad else 0)
+PYEOF
+else
+    echo "skip: no /usr/bin/python3 with h5py, content checks not run"
+fi
+exit $fail
