@@ -55,6 +55,32 @@ double ev_polygon_perimeter_grad(int n, const double *xy, double *g)
     return s;
 }
 
+void ev_polygon_area_perimeter_grad(int n, const double *xy, double *A, double *P, double *gA, double *gP)
+{
+    double a = 0.0, per = 0.0;
+    for (int j = 0; j < n; j++) gP[2 * j] = gP[2 * j + 1] = 0.0;
+    for (int j = 0; j < n; j++) {
+        int k = (j + 1 == n) ? 0 : j + 1;
+        int i = (j == 0) ? n - 1 : j - 1;
+        double xj = xy[2 * j], yj = xy[2 * j + 1], xk = xy[2 * k], yk = xy[2 * k + 1];
+        a += xj * yk - xk * yj;
+        gA[2 * j] = 0.5 * (yk - xy[2 * i + 1]);
+        gA[2 * j + 1] = 0.5 * (xy[2 * i] - xk);
+        double dx = xk - xj, dy = yk - yj, l = sqrt(dx * dx + dy * dy);
+        per += l;
+        if (l > 0.0) {
+            dx /= l;
+            dy /= l;
+            gP[2 * k] += dx;
+            gP[2 * k + 1] += dy;
+            gP[2 * j] -= dx;
+            gP[2 * j + 1] -= dy;
+        }
+    }
+    *A = 0.5 * a;
+    *P = per;
+}
+
 void ev_polygon_centroid(int n, const double *xy, double c[2])
 {
     double a = 0.0, cx = 0.0, cy = 0.0;

@@ -141,19 +141,33 @@ void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int w
     }
 }
 
+/* Minimum image of one coordinate difference; the rounding is only done for
+ * the few differences that need it (edges across the boundary). Same result
+ * as ev_min_image. */
+static inline double min_image1(double d, double L)
+{
+    return (d > 0.5 * L || d < -0.5 * L) ? d - L * __builtin_nearbyint(d / L) : d;
+}
+
 int ev_prism_unwrap(const ev_tissue *t, int c, const double *pos, const double *basal, double *a, double *b,
                     double origin[2])
 {
-    int n = ev_cell_unwrap(t, c, pos, a);
     const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES;
-    double ox = a[0], oy = a[1];
+    const int n = t->cell_n[c];
+    const double Lx = t->box[0], Ly = t->box[1];
+    /* a by minimum-image steps along the cell, from a_0 = 0 */
+    const double ox = pos[2 * cv[0]], oy = pos[2 * cv[0] + 1];
     if (origin) {
         origin[0] = ox;
         origin[1] = oy;
     }
+    a[0] = a[1] = 0.0;
+    for (int j = 1; j < n; j++) {
+        const double *p1 = pos + 2 * cv[j], *p0 = pos + 2 * cv[j - 1];
+        a[2 * j] = a[2 * j - 2] + min_image1(p1[0] - p0[0], Lx);
+        a[2 * j + 1] = a[2 * j - 1] + min_image1(p1[1] - p0[1], Ly);
+    }
     for (int j = 0; j < n; j++) {
-        a[2 * j] -= ox;
-        a[2 * j + 1] -= oy;
         if (basal) {
             int v = cv[j];
             double d[2] = {basal[2 * v] - pos[2 * v], basal[2 * v + 1] - pos[2 * v + 1]};

@@ -2,6 +2,7 @@
 #include "ev_projected.h"
 
 #include "ev_geom.h"
+#include "ev_prism.h"
 #include "ev_theory.h"
 
 #include <string.h>
@@ -12,16 +13,11 @@ double ev_projected_energy(const ev_projected_params *p, const ev_tissue *t, con
     double w = 0.0;
     if (g_pos) memset(g_pos, 0, (size_t)t->nv * 2 * sizeof *g_pos);
     for (int c = 0; c < t->nc; c++) {
-        int n = ev_cell_unwrap(t, c, pos, xy);
-        double ox = xy[0], oy = xy[1];
-        for (int j = 0; j < n; j++) {
-            xy[2 * j] -= ox;
-            xy[2 * j + 1] -= oy;
-        }
+        double b[2 * EV_MAX_SIDES];
+        int n = ev_prism_unwrap(t, c, pos, NULL, xy, b, NULL);
         double A, P;
         if (g_pos) {
-            A = ev_polygon_area_grad(n, xy, gA);
-            P = ev_polygon_perimeter_grad(n, xy, gP);
+            ev_polygon_area_perimeter_grad(n, xy, &A, &P, gA, gP);
         } else {
             A = ev_polygon_area(n, xy);
             P = ev_polygon_perimeter(n, xy);

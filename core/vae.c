@@ -24,14 +24,14 @@ double ev_vae_energy(const ev_vae_params *p, const ev_tissue *t, const double *p
         int n;
         if (!use_general(p)) {
             /* closed-form right prism */
-            n = ev_cell_unwrap(t, c, pos, a);
-            double ox = a[0], oy = a[1];
-            for (int j = 0; j < n; j++) {
-                a[2 * j] -= ox;
-                a[2 * j + 1] -= oy;
+            n = ev_prism_unwrap(t, c, pos, NULL, a, b, NULL);
+            double A, P;
+            if (grad) {
+                ev_polygon_area_perimeter_grad(n, a, &A, &P, gA, gP);
+            } else {
+                A = ev_polygon_area(n, a);
+                P = ev_polygon_perimeter(n, a);
             }
-            double A = grad ? ev_polygon_area_grad(n, a, gA) : ev_polygon_area(n, a);
-            double P = grad ? ev_polygon_perimeter_grad(n, a, gP) : ev_polygon_perimeter(n, a);
             double V = A * h, S = 2.0 * A + P * h, L = P * h;
             double dV = V - 1.0, dS = S - p->S0, dP = P - p->L0;
             W += p->kV * dV * dV + dS * dS - 0.5 * p->gamma * L + (p->kP != 0.0 ? p->kP * dP * dP : 0.0);

@@ -1,1 +1,1 @@
-# benchmarks for relax3d
+# benchmarks for relax3d: run on demand, bench/relax3d/run.sh [BUILD_DIR] [SAMPLE]

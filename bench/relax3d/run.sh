@@ -1,0 +1,50 @@
+#!/bin/sh
+# Benchmark of epivae-relax3d (numbers in docs/relax3d.md).
+#   bench/relax3d/run.sh [BUILD_DIR] [SAMPLE]
+# SAMPLE defaults to data/tissue_d0.437.h5 (1024 cells, d ~ 0.437) when it
+# exists, else a 32x32 hexagonal lattice with every coordinate displaced
+# uniformly by up to 0.1 (made with the test helper mktissue; its topology is
+# that of the lattice).
+#  1. 3D symmetric xi sweep 0.5 -> 2.0, 100 steps, S0 = 5.9, gamma = 0, ftol 1e-10:
+#     FIRE and GSL conjugate_pr (cg) on the whole sweep; explicit Euler
+#     (dt = 1e-3) and FIRE on the first EULER_STEPS steps (Euler is too slow for all).
+#  2. projected p0 sweep 3.6 -> 4.2, 601 steps, ftol 1e-12: the same.
+# One core; wall and CPU time per run; converged counts from the tool's summary.
+set -u
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+B=${1:-$SRC/build}
+S=${2:-$SRC/data/tissue_d0.437.h5}
+R=$B/relax3d/epivae-relax3d
+EULER_STEPS=${EULER_STEPS:-3}
+EULER_MAX=${EULER_MAX:-3000000}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+if [ ! -e "$S" ]; then
+    echo "# $S not found: using a perturbed 32x32 lattice"
+    S=$T/p32.h5
+    "$B/tests/relax3d/mktissue" 32 32 "$S" 0.1 7 || exit 1
+fi
+echo "# sample: $S"
+echo "# host: $(uname -m), $(nproc) cpus; $(date -u +%Y-%m-%dT%H:%MZ)"
+run() { # label, args...
+    label=$1; shift
+    /usr/bin/time -f "%e %U" -o "$T/time" "$R" "$S" "$@" -o "$T/out.h5" --quiet 2> "$T/err" > /dev/null
+    rc=$?
+    nwarn=$(grep -c "NOT converged" "$T/err")
+    set -- $(cat "$T/time")
+    its=$(/usr/bin/python3 -c "import h5py; s=h5py.File('$T/out.h5')['sweep']; print(int(s['iterations'][:].sum()), len(s['iterations']), int(s['converged'][:].sum()), '%.2g' % s['max_force'][:].max())" 2>/dev/null)
+    printf "%-34s rc=%d wall %7.2f s cpu %7.2f s  [iterations states converged max_force] %s  warnings %s\n" \
+        "$label" "$rc" "$1" "$2" "$its" "$nwarn"
+}
+X3="--S0 5.9 --gamma 0 --ftol 1e-10"
+run "3D fire  100 steps" $X3 --xi-sweep 0.5:2.0:100 --minimizer fire
+run "3D cg    100 steps" $X3 --xi-sweep 0.5:2.0:100 --minimizer cg
+XE=$(/usr/bin/python3 -c "print(0.5 + 1.5 * ($EULER_STEPS - 1) / 99)")
+run "3D fire  first $EULER_STEPS steps" $X3 --xi-sweep 0.5:$XE:$EULER_STEPS --minimizer fire
+run "3D euler first $EULER_STEPS steps" $X3 --xi-sweep 0.5:$XE:$EULER_STEPS --minimizer euler --max-steps $EULER_MAX
+P2="--model projected --ftol 1e-12"
+run "proj fire  601 steps" $P2 --p0-sweep 3.6:4.2:601 --minimizer fire
+run "proj cg    601 steps" $P2 --p0-sweep 3.6:4.2:601 --minimizer cg
+PE=$(/usr/bin/python3 -c "print(3.6 + 0.6 * ($EULER_STEPS - 1) / 600)")
+run "proj fire  first $EULER_STEPS steps" $P2 --p0-sweep 3.6:$PE:$EULER_STEPS --minimizer fire
+run "proj euler first $EULER_STEPS steps" $P2 --p0-sweep 3.6:$PE:$EULER_STEPS --minimizer euler --max-steps $EULER_MAX
