@@ -3,6 +3,10 @@
 #define EV_MODULES_H
 
 /* generator physics */
+#include "ev_ape.h"
+#include "ev_ou.h"
+#include "ev_t1.h"
+#include "ev_integrate.h"
 
 /* relaxer physics */
 

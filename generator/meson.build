@@ -1,1 +1,2 @@
-# generator: filled in by its issue
+# epivae-generate: thin tool over libepivae (ev_integrate and friends).
+epivae_generate = executable('epivae-generate', 'main.c', dependencies : epivae_dep, install : true)

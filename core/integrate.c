@@ -1,0 +1,564 @@
+/* ev_integrate — see ev_integrate.h. */
+#include "ev_integrate.h"
+
+#include "ev_error.h"
+#include "ev_h5.h"
+#include "ev_t1.h"
+#include "ev_tissue_io.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const tension_names[] = {"zero", "keep", "redraw", "negate"};
+
+int ev_integrate_t1_tension_parse(const char *s)
+{
+    for (int i = 0; i < 4; i++)
+        if (strcmp(s, tension_names[i]) == 0) return i;
+    return -1;
+}
+
+const char *ev_integrate_t1_tension_name(int rule)
+{
+    return (rule >= 0 && rule < 4) ? tension_names[rule] : "unknown";
+}
+
+void ev_integrate_params_default(ev_integrate_params *p)
+{
+    p->kA = 100.0;
+    p->P0 = 3.72;
+    p->tau = 1.0;
+    p->sigma0 = 0.5;
+    p->dt = 1e-3;
+    p->melt_time = 1000.0;
+    p->quench_rate = INFINITY;
+    p->relax_time = 1000.0;
+    p->t1_threshold = 0.01;
+    p->t1_length = 1.5;
+    p->t1_tension = EV_T1_TENSION_ZERO;
+    p->seed = 1;
+    p->history_interval = 1.0;
+}
+
+int ev_integrate_params_check(const ev_integrate_params *p)
+{
+    if (!(p->kA >= 0 && isfinite(p->kA))) return ev_error_set(EV_EINVAL, "kA must be finite and >= 0 (got %g)", p->kA);
+    if (!isfinite(p->P0)) return ev_error_set(EV_EINVAL, "P0 must be finite");
+    if (!(p->tau > 0 && isfinite(p->tau))) return ev_error_set(EV_EINVAL, "tau must be positive (got %g)", p->tau);
+    if (!(p->sigma0 >= 0 && isfinite(p->sigma0))) return ev_error_set(EV_EINVAL, "sigma must be >= 0 (got %g)", p->sigma0);
+    if (!(p->dt > 0 && p->dt <= 1)) return ev_error_set(EV_EINVAL, "dt must lie in (0, 1] (got %g)", p->dt);
+    if (!(p->melt_time >= 0 && p->melt_time / p->dt < 1e15)) return ev_error_set(EV_EINVAL, "melt time out of range (got %g)", p->melt_time);
+    if (!(p->relax_time >= 0 && p->relax_time / p->dt < 1e15)) return ev_error_set(EV_EINVAL, "relax time out of range (got %g)", p->relax_time);
+    if (!(p->quench_rate > 0) || (isfinite(p->quench_rate) && !(1.0 / (p->quench_rate * p->dt) < 1e15)))
+        return ev_error_set(EV_EINVAL, "quench rate must be positive or inf (got %g)", p->quench_rate);
+    if (!(p->t1_threshold > 0 && p->t1_threshold < 1)) return ev_error_set(EV_EINVAL, "T1 threshold must lie in (0, 1) (got %g)", p->t1_threshold);
+    if (!(p->t1_length > 1 && p->t1_length * p->t1_threshold < 1))
+        return ev_error_set(EV_EINVAL, "T1 length factor must exceed 1 (the new edge must not be short again) and keep the edge below 1 (got %g)", p->t1_length);
+    if (p->t1_tension < 0 || p->t1_tension > 3) return ev_error_set(EV_EINVAL, "unknown T1 tension rule %d", p->t1_tension);
+    if (!(p->history_interval > 0 && isfinite(p->history_interval))) return ev_error_set(EV_EINVAL, "history interval must be positive");
+    return EV_OK;
+}
+
+static void set_phases(ev_integrate *g)
+{
+    const ev_integrate_params *p = &g->par;
+    g->n_melt = llround(p->melt_time / p->dt);
+    g->n_quench = isinf(p->quench_rate) ? 0 : llround(1.0 / (p->quench_rate * p->dt));
+    g->n_relax = llround(p->relax_time / p->dt);
+    g->quench_start = g->n_melt;
+    g->history_every = llround(p->history_interval / p->dt);
+    if (g->history_every < 1) g->history_every = 1;
+}
+
+static int alloc_scratch(ev_integrate *g)
+{
+    const ev_tissue *t = g->t;
+    g->d = malloc(((size_t)t->ne * 2 + 1) * sizeof *g->d);
+    g->len = malloc(((size_t)t->ne + 1) * sizeof *g->len);
+    g->area = malloc(((size_t)t->nc + 1) * sizeof *g->area);
+    g->perim = malloc(((size_t)t->nc + 1) * sizeof *g->perim);
+    g->grad = malloc(((size_t)t->nv * 2 + 1) * sizeof *g->grad);
+    g->shortlist = malloc(((size_t)t->ne + 1) * sizeof *g->shortlist);
+    if (!g->d || !g->len || !g->area || !g->perim || !g->grad || !g->shortlist)
+        return ev_error_set(EV_ENOMEM, "out of memory for the integrator (%d edges)", t->ne);
+    return EV_OK;
+}
+
+void ev_integrate_free(ev_integrate *g)
+{
+    if (!g) return;
+    ev_tissue_free(g->t);
+    ev_ou_free(g->ou);
+    free(g->d);
+    free(g->len);
+    free(g->area);
+    free(g->perim);
+    free(g->grad);
+    free(g->shortlist);
+    free(g->h_time);
+    free(g->h_sigma);
+    free(g->h_energy);
+    free(g->h_d);
+    free(g->h_t1);
+    free(g);
+}
+
+ev_integrate *ev_integrate_alloc(const ev_tissue *t0, const ev_integrate_params *p)
+{
+    if (ev_integrate_params_check(p)) return NULL;
+    ev_integrate *g = calloc(1, sizeof *g);
+    if (!g) {
+        ev_error_set(EV_ENOMEM, "out of memory");
+        return NULL;
+    }
+    g->par = *p;
+    g->ape.kA = p->kA;
+    g->ape.P0 = p->P0;
+    set_phases(g);
+    if (!(g->t = ev_tissue_copy(t0))) goto fail;
+    if (!g->t->edge_v && ev_tissue_build_edges(g->t)) goto fail;
+    if (ev_tissue_validate(g->t)) goto fail;
+    ev_tissue_wrap(g->t);
+    if (!(g->ou = ev_ou_alloc(g->t->ne, p->tau, p->seed))) goto fail;
+    if (alloc_scratch(g)) goto fail;
+    return g;
+fail:
+    ev_integrate_free(g);
+    return NULL;
+}
+
+static double *dup_d(const double *s, size_t n)
+{
+    double *d = malloc((n + 1) * sizeof *d);
+    if (d && n) memcpy(d, s, n * sizeof *d);
+    return d;
+}
+
+ev_integrate *ev_integrate_copy(const ev_integrate *g)
+{
+    ev_integrate *c = calloc(1, sizeof *c);
+    if (!c) goto fail;
+    *c = *g;
+    c->t = NULL;
+    c->ou = NULL;
+    c->d = c->len = c->area = c->perim = c->grad = NULL;
+    c->shortlist = NULL;
+    c->h_time = c->h_sigma = c->h_energy = c->h_d = NULL;
+    c->h_t1 = NULL;
+    if (!(c->t = ev_tissue_copy(g->t)) || !(c->ou = ev_ou_copy(g->ou)) || alloc_scratch(c)) goto fail;
+    c->hist_cap = g->nhist;
+    c->h_time = dup_d(g->h_time, g->nhist);
+    c->h_sigma = dup_d(g->h_sigma, g->nhist);
+    c->h_energy = dup_d(g->h_energy, g->nhist);
+    c->h_d = dup_d(g->h_d, g->nhist);
+    c->h_t1 = malloc((g->nhist + 1) * sizeof *c->h_t1);
+    if (!c->h_time || !c->h_sigma || !c->h_energy || !c->h_d || !c->h_t1) goto fail;
+    if (g->nhist) memcpy(c->h_t1, g->h_t1, g->nhist * sizeof *c->h_t1);
+    return c;
+fail:
+    ev_integrate_free(c);
+    ev_error_set(EV_ENOMEM, "out of memory copying the integrator");
+    return NULL;
+}
+
+int64_t ev_integrate_total_steps(const ev_integrate *g) { return g->n_melt + g->n_quench + g->n_relax; }
+
+double ev_integrate_time(const ev_integrate *g) { return (double)g->step * g->par.dt; }
+
+double ev_integrate_sigma(const ev_integrate *g, int64_t s)
+{
+    if (s < g->quench_start) return g->par.sigma0;
+    if (s < g->quench_start + g->n_quench) {
+        double sig = g->par.sigma0 * (1.0 - g->par.quench_rate * (double)(s - g->quench_start) * g->par.dt);
+        return sig > 0 ? sig : 0.0;
+    }
+    return 0.0;
+}
+
+int ev_integrate_set_quench(ev_integrate *g, double rate, int reseed, unsigned long quench_seed)
+{
+    if (g->step > g->quench_start) return ev_error_set(EV_EINVAL, "the quench has already started");
+    if (!(rate > 0)) return ev_error_set(EV_EINVAL, "quench rate must be positive or inf (got %g)", rate);
+    g->par.quench_rate = rate;
+    g->n_quench = isinf(rate) ? 0 : llround(1.0 / (rate * g->par.dt));
+    if (reseed) ev_ou_seed(g->ou, quench_seed);
+    return EV_OK;
+}
+
+static int history_push(ev_integrate *g, double energy, double sigma)
+{
+    if (g->nhist == g->hist_cap) {
+        size_t cap = g->hist_cap ? 2 * g->hist_cap : 256;
+        double *a = realloc(g->h_time, cap * sizeof *a);
+        if (a) g->h_time = a;
+        double *b = a ? realloc(g->h_sigma, cap * sizeof *b) : NULL;
+        if (b) g->h_sigma = b;
+        double *c = b ? realloc(g->h_energy, cap * sizeof *c) : NULL;
+        if (c) g->h_energy = c;
+        double *d = c ? realloc(g->h_d, cap * sizeof *d) : NULL;
+        if (d) g->h_d = d;
+        int64_t *e = d ? realloc(g->h_t1, cap * sizeof *e) : NULL;
+        if (!e) return ev_error_set(EV_ENOMEM, "out of memory growing the history");
+        g->h_t1 = e;
+        g->hist_cap = cap;
+    }
+    size_t i = g->nhist++;
+    g->h_time[i] = ev_integrate_time(g);
+    g->h_sigma[i] = sigma;
+    g->h_energy[i] = energy;
+    g->h_d[i] = ev_tissue_disorder(g->t);
+    g->h_t1[i] = g->t1_count;
+    return EV_OK;
+}
+
+/* Refresh the vectors of the edges at vertex v. */
+static void refresh_vertex_edges(ev_integrate *g, int v)
+{
+    const ev_tissue *t = g->t;
+    const int *ve = t->vert_e + (size_t)v * EV_MAX_DEGREE;
+    for (int k = 0; k < t->vert_deg[v]; k++) ev_ape_edge_vector1(t, t->pos, ve[k], g->d, g->len);
+}
+
+/* Stage 2: T1s on the listed short edges. */
+static void do_t1s(ev_integrate *g, int nshort, double sigma)
+{
+    ev_tissue *t = g->t;
+    const double lth = g->par.t1_threshold, lnew = g->par.t1_length * lth;
+    for (int i = 0; i < nshort; i++) {
+        int e = g->shortlist[i];
+        ev_ape_edge_vector1(t, t->pos, e, g->d, g->len);
+        if (!(g->len[e] < lth)) continue;
+        if (ev_t1_apply(t, e, lnew) != EV_OK) {
+            g->t1_refused++;
+            continue;
+        }
+        g->t1_count++;
+        switch (g->par.t1_tension) {
+        case EV_T1_TENSION_ZERO: g->ou->x[e] = 0.0; break;
+        case EV_T1_TENSION_KEEP: break;
+        case EV_T1_TENSION_REDRAW: g->ou->x[e] = ev_ou_gaussian(g->ou, sigma); break;
+        case EV_T1_TENSION_NEGATE: g->ou->x[e] = -g->ou->x[e]; break;
+        }
+        refresh_vertex_edges(g, t->edge_v[2 * e]);
+        refresh_vertex_edges(g, t->edge_v[2 * e + 1]);
+    }
+}
+
+int ev_integrate_iterate(ev_integrate *g)
+{
+    ev_tissue *t = g->t;
+    const double sigma = ev_integrate_sigma(g, g->step);
+    const double lth = g->par.t1_threshold;
+    /* 1. edge vectors, short-edge list */
+    ev_ape_edge_vectors(t, t->pos, g->d, g->len);
+    int nshort = 0;
+    for (int e = 0; e < t->ne; e++)
+        if (g->len[e] < lth) g->shortlist[nshort++] = e;
+    /* 2. T1s */
+    if (nshort) do_t1s(g, nshort, sigma);
+    /* 3. forces and Euler step */
+    ev_ape_cell_geometry(t, g->d, g->len, g->area, g->perim);
+    if (g->step % g->history_every == 0 && !(g->nhist && g->h_time[g->nhist - 1] == ev_integrate_time(g))) {
+        double E = ev_ape_energy_geom(t, &g->ape, g->ou->x, g->len, g->area, g->perim);
+        if (history_push(g, E, sigma)) return EV_ENOMEM;
+    }
+    ev_ape_gradient_geom(t, &g->ape, g->ou->x, g->d, g->len, g->area, g->perim, g->grad);
+    const double dt = g->par.dt, Lx = t->box[0], Ly = t->box[1];
+    double *p = t->pos;
+    const double *gr = g->grad;
+    for (int v = 0; v < t->nv; v++) {
+        double x = p[2 * v] - dt * gr[2 * v], y = p[2 * v + 1] - dt * gr[2 * v + 1];
+        if (x < 0) x += Lx;
+        else if (x >= Lx) x -= Lx;
+        if (y < 0) y += Ly;
+        else if (y >= Ly) y -= Ly;
+        p[2 * v] = x;
+        p[2 * v + 1] = y;
+    }
+    /* 4. tensions */
+    ev_ou_step(g->ou, dt, sigma);
+    g->step++;
+    return EV_OK;
+}
+
+int ev_integrate_test(const ev_integrate *g) { return g->step >= ev_integrate_total_steps(g); }
+
+int ev_integrate_run(ev_integrate *g, int64_t n, int64_t until)
+{
+    int64_t end = ev_integrate_total_steps(g);
+    if (until >= 0 && until < end) end = until;
+    for (int64_t i = 0; i < n && g->step < end; i++) {
+        int st = ev_integrate_iterate(g);
+        if (st) return st;
+    }
+    return EV_OK;
+}
+
+double ev_integrate_energy(ev_integrate *g)
+{
+    ev_ape_edge_vectors(g->t, g->t->pos, g->d, g->len);
+    ev_ape_cell_geometry(g->t, g->d, g->len, g->area, g->perim);
+    return ev_ape_energy_geom(g->t, &g->ape, g->ou->x, g->len, g->area, g->perim);
+}
+
+int ev_integrate_finish(ev_integrate *g)
+{
+    if (g->nhist && g->h_time[g->nhist - 1] == ev_integrate_time(g)) return EV_OK;
+    double E = ev_integrate_energy(g);
+    return history_push(g, E, ev_integrate_sigma(g, g->step));
+}
+
+int ev_integrate_write_history(hid_t loc, const ev_integrate *g)
+{
+    hsize_t n = g->nhist;
+    int st = ev_h5_write_double(loc, "history/time", 1, &n, g->h_time);
+    if (!st) st = ev_h5_write_double(loc, "history/sigma", 1, &n, g->h_sigma);
+    if (!st) st = ev_h5_write_double(loc, "history/energy", 1, &n, g->h_energy);
+    if (!st) st = ev_h5_write_double(loc, "history/d", 1, &n, g->h_d);
+    if (!st) st = ev_h5_write_int64(loc, "history/t1_count", 1, &n, g->h_t1);
+    return st;
+}
+
+/* ---- checkpoints ---- */
+
+int ev_integrate_write_checkpoint(hid_t loc, const ev_integrate *g)
+{
+    const ev_tissue *t = g->t;
+    const ev_integrate_params *p = &g->par;
+    int st = ev_tissue_write(loc, t);
+    int32_t *buf = NULL;
+    size_t nbuf = (size_t)t->ne * 2;
+    if ((size_t)t->nv * EV_MAX_DEGREE > nbuf) nbuf = (size_t)t->nv * EV_MAX_DEGREE;
+    if ((size_t)t->nc * EV_MAX_SIDES > nbuf) nbuf = (size_t)t->nc * EV_MAX_SIDES;
+    if (!st && !(buf = malloc((nbuf + 1) * sizeof *buf))) st = ev_error_set(EV_ENOMEM, "out of memory");
+    hsize_t dims[2];
+    if (!st) {
+        for (size_t i = 0; i < (size_t)t->ne * 2; i++) buf[i] = t->edge_v[i];
+        dims[0] = (hsize_t)t->ne;
+        dims[1] = 2;
+        st = ev_h5_write_int32(loc, "checkpoint/edge_v", 2, dims, buf);
+    }
+    if (!st) {
+        for (size_t i = 0; i < (size_t)t->ne * 2; i++) buf[i] = t->edge_c[i];
+        st = ev_h5_write_int32(loc, "checkpoint/edge_c", 2, dims, buf);
+    }
+    if (!st) {
+        for (size_t i = 0; i < (size_t)t->nc * EV_MAX_SIDES; i++) buf[i] = t->cell_e[i];
+        dims[0] = (hsize_t)t->nc;
+        dims[1] = EV_MAX_SIDES;
+        st = ev_h5_write_int32(loc, "checkpoint/cell_e", 2, dims, buf);
+    }
+    if (!st) {
+        for (size_t i = 0; i < (size_t)t->nv * EV_MAX_DEGREE; i++) buf[i] = t->vert_e[i];
+        dims[0] = (hsize_t)t->nv;
+        dims[1] = EV_MAX_DEGREE;
+        st = ev_h5_write_int32(loc, "checkpoint/vert_e", 2, dims, buf);
+    }
+    if (!st) {
+        for (int v = 0; v < t->nv; v++) buf[v] = t->vert_deg[v];
+        dims[0] = (hsize_t)t->nv;
+        st = ev_h5_write_int32(loc, "checkpoint/vert_deg", 1, dims, buf);
+    }
+    if (!st) {
+        dims[0] = (hsize_t)t->ne;
+        st = ev_h5_write_double(loc, "checkpoint/tension", 1, dims, g->ou->x);
+    }
+    size_t rsize = 0;
+    const void *rstate = ev_ou_rng_state(g->ou, &rsize);
+    if (!st) {
+        dims[0] = rsize;
+        st = ev_h5_write_uint8(loc, "checkpoint/rng_state", 1, dims, rstate);
+    }
+    if (!st) st = ev_integrate_write_history(loc, g);
+    free(buf);
+    if (st) return st;
+    hid_t c = H5Gopen2(loc, "checkpoint", H5P_DEFAULT);
+    if (c < 0) return ev_error_set(EV_EIO, "cannot open group checkpoint");
+    st = ev_h5_attr_write_string(c, "rng_name", ev_ou_rng_name(g->ou));
+    if (!st) st = ev_h5_attr_write_int(c, "step", g->step);
+    if (!st) st = ev_h5_attr_write_int(c, "t1_count", g->t1_count);
+    if (!st) st = ev_h5_attr_write_int(c, "t1_refused", g->t1_refused);
+    if (!st) st = ev_h5_attr_write_int(c, "n_quench", g->n_quench);
+    if (!st) st = ev_h5_attr_write_double(c, "kA", p->kA);
+    if (!st) st = ev_h5_attr_write_double(c, "P0", p->P0);
+    if (!st) st = ev_h5_attr_write_double(c, "tau", p->tau);
+    if (!st) st = ev_h5_attr_write_double(c, "sigma", p->sigma0);
+    if (!st) st = ev_h5_attr_write_double(c, "dt", p->dt);
+    if (!st) st = ev_h5_attr_write_double(c, "melt_time", p->melt_time);
+    if (!st) st = ev_h5_attr_write_double(c, "quench_rate", p->quench_rate);
+    if (!st) st = ev_h5_attr_write_double(c, "relax_time", p->relax_time);
+    if (!st) st = ev_h5_attr_write_double(c, "t1_threshold", p->t1_threshold);
+    if (!st) st = ev_h5_attr_write_double(c, "t1_length", p->t1_length);
+    if (!st) st = ev_h5_attr_write_string(c, "t1_tension", ev_integrate_t1_tension_name(p->t1_tension));
+    if (!st) st = ev_h5_attr_write_int(c, "seed", (int64_t)p->seed);
+    if (!st) st = ev_h5_attr_write_double(c, "history_interval", p->history_interval);
+    H5Gclose(c);
+    return st;
+}
+
+/* Read an int dataset of exact shape into an int array. */
+static int read_ints(hid_t loc, const char *name, int rank, const hsize_t *want, int *dst)
+{
+    hsize_t dims[2] = {0, 0};
+    int64_t *v = NULL;
+    int st = ev_h5_read_int64(loc, name, rank, dims, &v);
+    if (st) return st;
+    size_t n = 1;
+    for (int i = 0; i < rank; i++) {
+        if (dims[i] != want[i]) {
+            free(v);
+            return ev_error_set(EV_EFORMAT, "dataset %s has the wrong shape", name);
+        }
+        n *= want[i];
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (v[i] < -1 || v[i] > INT32_MAX) {
+            free(v);
+            return ev_error_set(EV_EFORMAT, "dataset %s holds an out-of-range index", name);
+        }
+        dst[i] = (int)v[i];
+    }
+    free(v);
+    return EV_OK;
+}
+
+static int read_hist_d(hid_t loc, const char *name, size_t *n, double **out)
+{
+    hsize_t dims[1];
+    int st = ev_h5_read_double(loc, name, 1, dims, out);
+    if (st) return st;
+    if (*n != (size_t)-1 && dims[0] != *n) return ev_error_set(EV_EFORMAT, "history datasets differ in length");
+    *n = dims[0];
+    return EV_OK;
+}
+
+int ev_integrate_read_checkpoint(hid_t loc, ev_integrate **out)
+{
+    *out = NULL;
+    ev_tissue *t = NULL;
+    ev_integrate *g = NULL;
+    int st;
+    if (!ev_h5_exists(loc, "checkpoint/tension")) return ev_error_set(EV_EFORMAT, "not a checkpoint (no /checkpoint/tension)");
+    if ((st = ev_tissue_read(loc, &t))) return st;
+    ev_integrate_params p;
+    ev_integrate_params_default(&p);
+    hid_t c = H5Gopen2(loc, "checkpoint", H5P_DEFAULT);
+    if (c < 0) {
+        ev_tissue_free(t);
+        return ev_error_set(EV_EFORMAT, "cannot open group checkpoint");
+    }
+    int64_t step = 0, t1c = 0, t1r = 0, nq = 0, seed = 0;
+    char tname[32], rname[64];
+    st = ev_h5_attr_read_int(c, "step", &step);
+    if (!st) st = ev_h5_attr_read_int(c, "t1_count", &t1c);
+    if (!st) st = ev_h5_attr_read_int(c, "t1_refused", &t1r);
+    if (!st) st = ev_h5_attr_read_int(c, "n_quench", &nq);
+    if (!st) st = ev_h5_attr_read_double(c, "kA", &p.kA);
+    if (!st) st = ev_h5_attr_read_double(c, "P0", &p.P0);
+    if (!st) st = ev_h5_attr_read_double(c, "tau", &p.tau);
+    if (!st) st = ev_h5_attr_read_double(c, "sigma", &p.sigma0);
+    if (!st) st = ev_h5_attr_read_double(c, "dt", &p.dt);
+    if (!st) st = ev_h5_attr_read_double(c, "melt_time", &p.melt_time);
+    if (!st) st = ev_h5_attr_read_double(c, "quench_rate", &p.quench_rate);
+    if (!st) st = ev_h5_attr_read_double(c, "relax_time", &p.relax_time);
+    if (!st) st = ev_h5_attr_read_double(c, "t1_threshold", &p.t1_threshold);
+    if (!st) st = ev_h5_attr_read_double(c, "t1_length", &p.t1_length);
+    if (!st) st = ev_h5_attr_read_string(c, "t1_tension", tname, sizeof tname);
+    if (!st) st = ev_h5_attr_read_int(c, "seed", &seed);
+    if (!st) st = ev_h5_attr_read_double(c, "history_interval", &p.history_interval);
+    if (!st) st = ev_h5_attr_read_string(c, "rng_name", rname, sizeof rname);
+    H5Gclose(c);
+    if (st) goto fail;
+    p.t1_tension = ev_integrate_t1_tension_parse(tname);
+    p.seed = (unsigned long)seed;
+    if (p.t1_tension < 0) {
+        st = ev_error_set(EV_EFORMAT, "unknown t1_tension '%s'", tname);
+        goto fail;
+    }
+    if ((st = ev_integrate_params_check(&p))) goto fail;
+    if (!(g = ev_integrate_alloc(t, &p))) {
+        st = EV_EFORMAT;
+        goto fail;
+    }
+    ev_tissue_free(t);
+    t = g->t;
+    /* Restore the running edge numbering. */
+    hsize_t w2[2] = {(hsize_t)t->ne, 2}, wc[2] = {(hsize_t)t->nc, EV_MAX_SIDES},
+            wv[2] = {(hsize_t)t->nv, EV_MAX_DEGREE}, w1[1] = {(hsize_t)t->nv};
+    if ((st = read_ints(loc, "checkpoint/edge_v", 2, w2, t->edge_v)) ||
+        (st = read_ints(loc, "checkpoint/edge_c", 2, w2, t->edge_c)) ||
+        (st = read_ints(loc, "checkpoint/cell_e", 2, wc, t->cell_e)) ||
+        (st = read_ints(loc, "checkpoint/vert_e", 2, wv, t->vert_e)) ||
+        (st = read_ints(loc, "checkpoint/vert_deg", 1, w1, t->vert_deg)))
+        goto fail_g;
+    for (size_t i = 0; i < (size_t)t->ne * 2; i++)
+        if (t->edge_v[i] < 0 || t->edge_v[i] >= t->nv || t->edge_c[i] < 0 || t->edge_c[i] >= t->nc) {
+            st = ev_error_set(EV_EFORMAT, "checkpoint edge arrays hold out-of-range indices");
+            goto fail_g;
+        }
+    for (int v = 0; v < t->nv; v++)
+        if (t->vert_deg[v] < 0 || t->vert_deg[v] > EV_MAX_DEGREE) {
+            st = ev_error_set(EV_EFORMAT, "checkpoint vertex degrees out of range");
+            goto fail_g;
+        }
+    if ((st = ev_tissue_validate(t))) goto fail_g;
+    hsize_t dims[1];
+    double *ten = NULL;
+    if ((st = ev_h5_read_double(loc, "checkpoint/tension", 1, dims, &ten))) goto fail_g;
+    if (dims[0] != (hsize_t)t->ne) {
+        free(ten);
+        st = ev_error_set(EV_EFORMAT, "checkpoint has %llu tensions for %d edges", (unsigned long long)dims[0], t->ne);
+        goto fail_g;
+    }
+    for (int e = 0; e < t->ne; e++)
+        if (!isfinite(ten[e])) {
+            free(ten);
+            st = ev_error_set(EV_EFORMAT, "checkpoint tension %d is not finite", e);
+            goto fail_g;
+        }
+    memcpy(g->ou->x, ten, (size_t)t->ne * sizeof *ten);
+    free(ten);
+    int64_t *rs = NULL;
+    if ((st = ev_h5_read_int64(loc, "checkpoint/rng_state", 1, dims, &rs))) goto fail_g;
+    unsigned char *bytes = malloc(dims[0] + 1);
+    if (!bytes) {
+        free(rs);
+        st = ev_error_set(EV_ENOMEM, "out of memory");
+        goto fail_g;
+    }
+    for (hsize_t i = 0; i < dims[0]; i++) bytes[i] = (unsigned char)rs[i];
+    free(rs);
+    st = ev_ou_rng_restore(g->ou, rname, bytes, dims[0]);
+    free(bytes);
+    if (st) goto fail_g;
+    g->step = step;
+    g->t1_count = t1c;
+    g->t1_refused = t1r;
+    g->n_quench = nq;
+    if (step < 0 || nq < 0 || step > ev_integrate_total_steps(g)) {
+        st = ev_error_set(EV_EFORMAT, "checkpoint step counters out of range");
+        goto fail_g;
+    }
+    /* history */
+    size_t nh = (size_t)-1;
+    if ((st = read_hist_d(loc, "history/time", &nh, &g->h_time)) || (st = read_hist_d(loc, "history/sigma", &nh, &g->h_sigma)) ||
+        (st = read_hist_d(loc, "history/energy", &nh, &g->h_energy)) || (st = read_hist_d(loc, "history/d", &nh, &g->h_d)))
+        goto fail_g;
+    int64_t *h1 = NULL;
+    if ((st = ev_h5_read_int64(loc, "history/t1_count", 1, dims, &h1))) goto fail_g;
+    g->h_t1 = h1;
+    if (dims[0] != nh) {
+        st = ev_error_set(EV_EFORMAT, "history datasets differ in length");
+        goto fail_g;
+    }
+    g->nhist = g->hist_cap = nh;
+    *out = g;
+    return EV_OK;
+fail_g:
+    ev_integrate_free(g);
+    return st;
+fail:
+    ev_tissue_free(t);
+    return st;
+}

@@ -1,0 +1,699 @@
+/* epivae-generate — hexagonal lattice -> OU tension-fluctuation melt ->
+ * quench -> relax (SM II); writes an epivae-tissue file. Usage: --help;
+ * documentation: docs/generator.md, docs/FORMAT-generator.md. */
+#include "epivae.h"
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const char *prog = "epivae-generate";
+#define PRODUCER "epivae-generate " EV_VERSION
+
+static const char usage_text[] =
+    "Usage: epivae-generate [OPTIONS] -o FILE|-\n"
+    "       epivae-generate --resume CHECKPOINT [-o FILE|-] [--checkpoint FILE] [--progress|--quiet]\n"
+    "\n"
+    "Prepare a periodic 2D tissue (SM II of the paper): regular hexagonal lattice,\n"
+    "melt by Ornstein-Uhlenbeck line-tension fluctuations, quench sigma linearly to 0,\n"
+    "relax at sigma = 0; T1 transitions throughout. Writes an epivae-tissue HDF5 file.\n"
+    "\n"
+    "Protocol:\n"
+    "  --preset NAME        hex | d0.493 (instantaneous quench) | d0.437 (r_q = 1/10)\n"
+    "                       | d0.213 (r_q = 1/500); explicit options override it\n"
+    "  --nx N, --ny N       lattice of N x N cells (32 x 32; ny even)\n"
+    "  --melt-time T        time at sigma (1000)\n"
+    "  --quench-rate R|inf  sigma(t) = sigma (1 - R t) down to 0 (inf: instantaneous)\n"
+    "  --relax-time T       time at sigma = 0 afterwards (1000)\n"
+    "  --quench-seed S      reseed the generator when the quench starts (default: keep the stream)\n"
+    "Model:\n"
+    "  --kA K (100)  --P0 P (3.72)  --sigma S (0.5)  --tau T (1)  --dt DT (0.001)\n"
+    "T1 transitions:\n"
+    "  --t1-threshold L     edges shorter than L flip (0.01)\n"
+    "  --t1-length F        new edge length = F x threshold, F > 1 (1.5)\n"
+    "  --t1-tension RULE    new edge's tension: zero | keep | redraw | negate (zero)\n"
+    "Target disorder:\n"
+    "  --target-d D         melt once, then vary quench rate and quench seed until\n"
+    "                       |d - D| <= tolerance (exit 3 with the closest sample if not)\n"
+    "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
+    "Run control:\n"
+    "  --seed S             seed of the random generator (1)\n"
+    "  --history-interval T sample /history every T time units (1)\n"
+    "  --checkpoint FILE    write the full state to FILE every --checkpoint-interval\n"
+    "                       time units (50) and on SIGINT/SIGTERM (then exit 130/143)\n"
+    "  --resume FILE        continue a checkpointed run; ends with the same output\n"
+    "  -o FILE|-            output file, - for standard output (required)\n"
+    "  --progress, --quiet  force / silence progress and summary on stderr\n"
+    "  --help, --version\n";
+
+/* ---- configuration ---- */
+
+typedef struct config {
+    const char *preset;
+    int nx, ny;
+    ev_integrate_params par;
+    int has_quench_seed;
+    unsigned long quench_seed;
+    double target_d, d_tol;
+    long target_max;
+    const char *out, *checkpoint, *resume;
+    double ck_interval;
+    int progress, quiet;
+    /* which options were given explicitly */
+    int set_rate;
+} config;
+
+/* Argument errors: usage error (exit 2), or, when re-parsing the command line
+ * stored in a checkpoint, a bad-input error (exit 1). */
+static const char *reparse_file;
+
+static void bad(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
+static void bad(const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (reparse_file) {
+        fprintf(stderr, "%s: %s: stored command line is invalid: %s\n", prog, reparse_file, msg);
+        exit(EV_EXIT_INPUT);
+    }
+    ev_usage_error(prog, "%s", msg);
+}
+
+static double num(const char *opt, const char *s)
+{
+    double v;
+    if (ev_parse_double(s, &v)) bad("%s needs a finite number, got '%s'", opt, s);
+    return v;
+}
+static double positive(const char *opt, const char *s)
+{
+    double v = num(opt, s);
+    if (!(v > 0)) bad("%s must be positive, got '%s'", opt, s);
+    return v;
+}
+static double nonneg(const char *opt, const char *s)
+{
+    double v = num(opt, s);
+    if (!(v >= 0)) bad("%s must not be negative, got '%s'", opt, s);
+    return v;
+}
+static long integer(const char *opt, const char *s, long lo, long hi)
+{
+    long v;
+    if (ev_parse_long(s, &v)) bad("%s needs an integer, got '%s'", opt, s);
+    if (v < lo || v > hi) bad("%s must lie in [%ld, %ld], got %ld", opt, lo, hi, v);
+    return v;
+}
+
+static void apply_preset(config *c, const char *name)
+{
+    if (strcmp(name, "hex") == 0) c->par.quench_rate = INFINITY;
+    else if (strcmp(name, "d0.493") == 0) c->par.quench_rate = INFINITY;
+    else if (strcmp(name, "d0.437") == 0) c->par.quench_rate = 1.0 / 10.0;
+    else if (strcmp(name, "d0.213") == 0) c->par.quench_rate = 1.0 / 500.0;
+    else bad("unknown preset '%s' (hex, d0.493, d0.437, d0.213)", name);
+}
+
+/* Parse argv into c. resume_mode: only the options a resume accepts. */
+static void parse(int argc, char **argv, config *c, int resume_only)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        char optbuf[64];
+        const char *val = NULL;
+        const char *eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
+        if (eq && (size_t)(eq - a) < sizeof optbuf) {
+            memcpy(optbuf, a, (size_t)(eq - a));
+            optbuf[eq - a] = '\0';
+            val = eq + 1;
+            a = optbuf;
+        }
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            fputs(usage_text, stdout);
+            exit(0);
+        }
+        if (strcmp(a, "--version") == 0) {
+            printf("%s\n", PRODUCER);
+            exit(0);
+        }
+        if (strcmp(a, "--progress") == 0) { c->progress = 1; continue; }
+        if (strcmp(a, "--quiet") == 0) { c->quiet = 1; continue; }
+        static const char *const with_value[] = {
+            "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
+            "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
+            "--target-d", "--d-tolerance", "--target-max-attempts", "--checkpoint", "--checkpoint-interval",
+            "--resume", "--history-interval", "--quench-seed", NULL};
+        int known = 0;
+        for (int k = 0; with_value[k]; k++)
+            if (strcmp(a, with_value[k]) == 0) known = 1;
+        if (!known) bad("unknown option '%s'", argv[i]);
+        if (!val) {
+            if (i + 1 >= argc) bad("%s needs a value", a);
+            val = argv[++i];
+        }
+        if (resume_only && strcmp(a, "-o") && strcmp(a, "--checkpoint") && strcmp(a, "--resume"))
+            bad("%s cannot be combined with --resume (the checkpoint holds every parameter)", a);
+        if (!strcmp(a, "--preset")) c->preset = val;
+        else if (!strcmp(a, "--nx")) c->nx = (int)integer(a, val, 2, 4096);
+        else if (!strcmp(a, "--ny")) {
+            c->ny = (int)integer(a, val, 2, 4096);
+            if (c->ny % 2) bad("--ny must be even, got %d", c->ny);
+        } else if (!strcmp(a, "--quench-rate")) {
+            c->set_rate = 1;
+            c->par.quench_rate = !strcmp(val, "inf") ? INFINITY : positive(a, val);
+        } else if (!strcmp(a, "--melt-time")) c->par.melt_time = nonneg(a, val);
+        else if (!strcmp(a, "--relax-time")) c->par.relax_time = nonneg(a, val);
+        else if (!strcmp(a, "--sigma")) c->par.sigma0 = nonneg(a, val);
+        else if (!strcmp(a, "--tau")) c->par.tau = positive(a, val);
+        else if (!strcmp(a, "--kA")) c->par.kA = nonneg(a, val);
+        else if (!strcmp(a, "--P0")) c->par.P0 = num(a, val);
+        else if (!strcmp(a, "--dt")) c->par.dt = positive(a, val);
+        else if (!strcmp(a, "--t1-threshold")) c->par.t1_threshold = positive(a, val);
+        else if (!strcmp(a, "--t1-length")) c->par.t1_length = positive(a, val);
+        else if (!strcmp(a, "--t1-tension")) {
+            c->par.t1_tension = ev_integrate_t1_tension_parse(val);
+            if (c->par.t1_tension < 0) bad("--t1-tension must be zero, keep, redraw or negate, got '%s'", val);
+        } else if (!strcmp(a, "--seed")) c->par.seed = (unsigned long)integer(a, val, 0, 4294967295L);
+        else if (!strcmp(a, "--quench-seed")) {
+            c->has_quench_seed = 1;
+            c->quench_seed = (unsigned long)integer(a, val, 0, 4294967295L);
+        } else if (!strcmp(a, "-o")) c->out = val;
+        else if (!strcmp(a, "--target-d")) {
+            c->target_d = num(a, val);
+            if (!(c->target_d >= 0 && c->target_d <= 1)) bad("--target-d must lie in [0, 1], got '%s'", val);
+        } else if (!strcmp(a, "--d-tolerance")) c->d_tol = positive(a, val);
+        else if (!strcmp(a, "--target-max-attempts")) c->target_max = integer(a, val, 1, 10000);
+        else if (!strcmp(a, "--checkpoint")) c->checkpoint = val;
+        else if (!strcmp(a, "--checkpoint-interval")) c->ck_interval = positive(a, val);
+        else if (!strcmp(a, "--history-interval")) c->par.history_interval = positive(a, val);
+        else if (!strcmp(a, "--resume")) c->resume = val;
+    }
+}
+
+static void config_default(config *c)
+{
+    memset(c, 0, sizeof *c);
+    ev_integrate_params_default(&c->par);
+    c->preset = "none";
+    c->nx = c->ny = 32;
+    c->target_d = NAN;
+    c->d_tol = 0.005;
+    c->target_max = 30;
+    c->ck_interval = 50.0;
+}
+
+/* Full parse of a run's command line: preset first, explicit options on top. */
+static void parse_run(int argc, char **argv, config *c)
+{
+    config_default(c);
+    parse(argc, argv, c, 0);
+    if (strcmp(c->preset, "none")) {
+        double rate = c->par.quench_rate;
+        apply_preset(c, c->preset);
+        if (c->set_rate) c->par.quench_rate = rate;
+    }
+    if (c->resume) bad("--resume takes only -o, --checkpoint, --progress, --quiet besides it");
+    if (!c->out) bad("no output given (-o FILE, or -o - for standard output)");
+    if (ev_integrate_params_check(&c->par)) bad("%s", ev_error_message());
+    if (!isnan(c->target_d) && !strcmp(c->preset, "hex")) bad("--target-d needs a disordered protocol, not --preset hex");
+    if (!isnan(c->target_d) && c->checkpoint) bad("--target-d cannot be combined with --checkpoint");
+    if (!strcmp(c->preset, "hex") && c->checkpoint) bad("--preset hex has nothing to checkpoint");
+}
+
+/* ---- signals ---- */
+
+static volatile sig_atomic_t got_signal;
+static void on_signal(int s) { got_signal = s; }
+
+static void install_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+/* ---- output ---- */
+
+static int check_output_dir(const char *path)
+{
+    if (!strcmp(path, "-")) return EV_OK;
+    const char *slash = strrchr(path, '/');
+    char dir[4096];
+    if (!slash) strcpy(dir, ".");
+    else if ((size_t)(slash - path) >= sizeof dir) return ev_error_set(EV_EINVAL, "output path too long");
+    else {
+        memcpy(dir, path, (size_t)(slash - path));
+        dir[slash - path] = '\0';
+        if (!dir[0]) strcpy(dir, "/");
+    }
+    if (slash && slash[1] == '\0') return ev_error_set(EV_EINVAL, "output path '%s' names a folder", path);
+    if (access(dir, W_OK) != 0) return ev_error_set(EV_EIO, "cannot write output '%s': folder '%s' is not writable", path, dir);
+    return EV_OK;
+}
+
+typedef struct target_log {
+    size_t n;
+    double rate[10000], d[10000];
+    int64_t seed[10000];
+    int reached;
+    size_t best; /* index of the attempt written */
+} target_log;
+
+static int write_params(hid_t f, const config *c)
+{
+    const ev_integrate_params *p = &c->par;
+    int st = ev_h5_attr_write_string(f, "preset", c->preset);
+    if (!st) st = ev_h5_attr_write_int(f, "nx", c->nx);
+    if (!st) st = ev_h5_attr_write_int(f, "ny", c->ny);
+    if (!st) st = ev_h5_attr_write_double(f, "kA", p->kA);
+    if (!st) st = ev_h5_attr_write_double(f, "P0", p->P0);
+    if (!st) st = ev_h5_attr_write_double(f, "tau", p->tau);
+    if (!st) st = ev_h5_attr_write_double(f, "sigma", p->sigma0);
+    if (!st) st = ev_h5_attr_write_double(f, "dt", p->dt);
+    if (!st) st = ev_h5_attr_write_double(f, "melt_time", p->melt_time);
+    if (!st) st = ev_h5_attr_write_double(f, "quench_rate", p->quench_rate);
+    if (!st) st = ev_h5_attr_write_double(f, "relax_time", p->relax_time);
+    if (!st) st = ev_h5_attr_write_double(f, "t1_threshold", p->t1_threshold);
+    if (!st) st = ev_h5_attr_write_double(f, "t1_length", p->t1_length);
+    if (!st) st = ev_h5_attr_write_double(f, "t1_new_edge_length", p->t1_length * p->t1_threshold);
+    if (!st) st = ev_h5_attr_write_string(f, "t1_tension", ev_integrate_t1_tension_name(p->t1_tension));
+    if (!st) st = ev_h5_attr_write_int(f, "seed", (int64_t)p->seed);
+    if (!st) st = ev_h5_attr_write_int(f, "quench_seed", c->has_quench_seed ? (int64_t)c->quench_seed : -1);
+    if (!st) st = ev_h5_attr_write_double(f, "history_interval", p->history_interval);
+    if (!st) st = ev_h5_attr_write_double(f, "target_d", c->target_d);
+    if (!st) st = ev_h5_attr_write_double(f, "d_tolerance", c->d_tol);
+    if (!st) st = ev_h5_attr_write_int(f, "target_max_attempts", c->target_max);
+    if (!st) st = ev_h5_attr_write_string(f, "rng", "gsl_rng_taus2 + gsl_ran_gaussian_ziggurat");
+    return st;
+}
+
+/* Write the result; g may be NULL for the bare lattice t. */
+static int write_result(const config *c, int argc, char **argv, const ev_tissue *t, const ev_integrate *g,
+                        const target_log *tl)
+{
+    int st;
+    ev_tissue *w = ev_tissue_copy(t);
+    if (!w) return EV_ENOMEM;
+    ev_tissue_wrap(w);
+    if ((st = ev_tissue_validate(w))) {
+        ev_tissue_free(w);
+        return ev_error_prefix(st, "generated tissue fails validation");
+    }
+    ev_h5out *out = NULL;
+    if ((st = ev_h5out_open(c->out, &out))) {
+        ev_tissue_free(w);
+        return st;
+    }
+    hid_t f = out->file;
+    st = ev_tissue_write_file(f, w, PRODUCER, argc, argv);
+    if (!st) st = write_params(f, c);
+    if (!st) st = ev_h5_attr_write_double(f, "d", ev_tissue_disorder(w));
+    if (!st) st = ev_h5_attr_write_int(f, "n_cells", w->nc);
+    if (!st && g) {
+        st = ev_h5_attr_write_int(f, "t1_count", g->t1_count);
+        if (!st) st = ev_h5_attr_write_int(f, "t1_refused", g->t1_refused);
+        if (!st) st = ev_h5_attr_write_int(f, "steps", g->step);
+        if (!st) st = ev_h5_attr_write_double(f, "final_time", ev_integrate_time(g));
+        if (!st) st = ev_integrate_write_history(f, g);
+    }
+    if (!st && tl) {
+        hsize_t n = tl->n;
+        st = ev_h5_write_double(f, "target/quench_rate", 1, &n, tl->rate);
+        if (!st) st = ev_h5_write_int64(f, "target/quench_seed", 1, &n, tl->seed);
+        if (!st) st = ev_h5_write_double(f, "target/d", 1, &n, tl->d);
+        if (!st) st = ev_h5_attr_write_int(f, "target_attempts", (int64_t)tl->n);
+        if (!st) st = ev_h5_attr_write_int(f, "target_reached", tl->reached);
+    }
+    ev_tissue_free(w);
+    if (st) {
+        ev_h5out_abort(out);
+        return st;
+    }
+    return ev_h5out_commit(out);
+}
+
+/* ---- checkpoints ---- */
+
+#define CK_SCHEMA "epivae-generate-checkpoint"
+
+static int write_checkpoint(const char *path, const ev_integrate *g, int argc, char **argv)
+{
+    ev_h5out *out = NULL;
+    int st = ev_h5out_open(path, &out);
+    if (st) return st;
+    st = ev_h5_write_provenance(out->file, CK_SCHEMA, 1, PRODUCER, argc, argv);
+    /* the run's own command line, NUL-separated, for the resumed output */
+    size_t n = 0;
+    for (int i = 0; i < argc; i++) n += strlen(argv[i]) + 1;
+    uint8_t *buf = malloc(n + 1);
+    if (!buf) st = ev_error_set(EV_ENOMEM, "out of memory");
+    if (!st) {
+        size_t k = 0;
+        for (int i = 0; i < argc; i++) {
+            size_t l = strlen(argv[i]) + 1;
+            memcpy(buf + k, argv[i], l);
+            k += l;
+        }
+        hsize_t dims = n;
+        st = ev_h5_write_uint8(out->file, "checkpoint/argv", 1, &dims, buf);
+    }
+    free(buf);
+    if (!st) st = ev_integrate_write_checkpoint(out->file, g);
+    if (st) {
+        ev_h5out_abort(out);
+        return ev_error_prefix(st, "checkpoint %s", path);
+    }
+    st = ev_h5out_commit(out);
+    return st ? ev_error_prefix(st, "checkpoint %s", path) : EV_OK;
+}
+
+/* Load a checkpoint: the integrator and the original argv (malloc'ed). */
+static int read_checkpoint(const char *path, ev_integrate **g, int *argc, char ***argv, char **argbuf)
+{
+    hid_t f;
+    *g = NULL;
+    *argv = NULL;
+    *argbuf = NULL;
+    int st = ev_h5_open_read(path, &f);
+    if (st) return ev_error_prefix(st, "%s", path);
+    if ((st = ev_h5_check_schema(f, CK_SCHEMA, NULL))) goto done;
+    hsize_t dims[1];
+    int64_t *v = NULL;
+    if ((st = ev_h5_read_int64(f, "checkpoint/argv", 1, dims, &v))) goto done;
+    size_t n = dims[0];
+    char *b = malloc(n + 1);
+    if (!b) {
+        free(v);
+        st = ev_error_set(EV_ENOMEM, "out of memory");
+        goto done;
+    }
+    int cnt = 0;
+    for (size_t i = 0; i < n; i++) {
+        b[i] = (char)v[i];
+        if (!b[i]) cnt++;
+    }
+    free(v);
+    b[n] = '\0';
+    if (n == 0 || b[n - 1] != '\0' || cnt < 1) {
+        free(b);
+        st = ev_error_set(EV_EFORMAT, "checkpoint/argv is malformed");
+        goto done;
+    }
+    char **av = calloc((size_t)cnt + 1, sizeof *av);
+    if (!av) {
+        free(b);
+        st = ev_error_set(EV_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (size_t i = 0, k = 0; k < (size_t)cnt; k++) {
+        av[k] = b + i;
+        i += strlen(b + i) + 1;
+    }
+    *argc = cnt;
+    *argv = av;
+    *argbuf = b;
+    st = ev_integrate_read_checkpoint(f, g);
+done:
+    H5Fclose(f);
+    if (st) {
+        free(*argv);
+        free(*argbuf);
+        *argv = NULL;
+        *argbuf = NULL;
+        return ev_error_prefix(st, "%s", path);
+    }
+    return EV_OK;
+}
+
+/* ---- running ---- */
+
+static const char *phase_name(const ev_integrate *g)
+{
+    if (g->step < g->quench_start) return "melt";
+    if (g->step < g->quench_start + g->n_quench) return "quench";
+    return "relax";
+}
+
+/* Run g up to step `until` (< 0: the end), with progress, checkpoints and
+ * signal handling. Returns EV_OK, EV_EINTR (signal; checkpoint written if
+ * requested) or an error. */
+static int run(ev_integrate *g, const config *c, ev_progress *pr, int argc, char **argv, int64_t until,
+               const char *label)
+{
+    int64_t total = ev_integrate_total_steps(g);
+    int64_t end = (until >= 0 && until < total) ? until : total;
+    int64_t ck_every = c->checkpoint ? llround(c->ck_interval / g->par.dt) : 0;
+    if (ck_every < 1) ck_every = 1;
+    const int64_t chunk = 1000;
+    while (g->step < end) {
+        int64_t stop = g->step + chunk;
+        if (stop > end) stop = end;
+        if (c->checkpoint) {
+            int64_t next_ck = (g->step / ck_every + 1) * ck_every;
+            if (next_ck < stop) stop = next_ck;
+        }
+        int st = ev_integrate_run(g, stop - g->step, stop);
+        if (st) return st;
+        if (c->checkpoint && g->step % ck_every == 0 && g->step < total) {
+            if ((st = write_checkpoint(c->checkpoint, g, argc, argv))) return st;
+        }
+        if (got_signal) {
+            if (c->checkpoint && (st = write_checkpoint(c->checkpoint, g, argc, argv))) return st;
+            return EV_EINTR;
+        }
+        char extra[160];
+        snprintf(extra, sizeof extra, "%s%s t=%.0f d=%.3f T1=%lld", label, phase_name(g), ev_integrate_time(g),
+                 ev_tissue_disorder(g->t), (long long)g->t1_count);
+        ev_progress_update(pr, "step", (double)g->step, (double)total, extra);
+    }
+    return EV_OK;
+}
+
+static int exit_for_signal(void)
+{
+    fprintf(stderr, "%s: interrupted by signal %d\n", prog, (int)got_signal);
+    return got_signal == SIGTERM ? EV_EXIT_SIGTERM : EV_EXIT_SIGINT;
+}
+
+static void summary(const config *c, const ev_tissue *t, const ev_integrate *g, double wall)
+{
+    if (c->quiet) return;
+    if (g)
+        fprintf(stderr, "%s: %d cells, d = %.4f, %lld T1s (%lld refused), t = %g, wall %.1f s\n", prog, t->nc,
+                ev_tissue_disorder(t), (long long)g->t1_count, (long long)g->t1_refused, ev_integrate_time(g), wall);
+    else
+        fprintf(stderr, "%s: %d cells, d = %.4f (hexagonal lattice), wall %.1f s\n", prog, t->nc,
+                ev_tissue_disorder(t), wall);
+}
+
+/* Initial guess of log10(r_q) for a target d (the paper's map, SM II):
+ * linear in log10 r_q through (1/500, 0.213) and (1/10, 0.437). */
+static double guess_log_rate(double D)
+{
+    double x0 = log10(1.0 / 500.0), x1 = log10(1.0 / 10.0);
+    return x0 + (D - 0.213) * (x1 - x0) / (0.437 - 0.213);
+}
+
+static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int argc, char **argv,
+                      ev_integrate **best_out, target_log *tl)
+{
+    int st = run(g, c, pr, argc, argv, g->quench_start, "");
+    if (st) return st;
+    const double D = c->target_d, xmax = 1.0, xmin = -5.0;
+    double x = c->set_rate ? (isinf(c->par.quench_rate) ? INFINITY : log10(c->par.quench_rate)) : guess_log_rate(D);
+    if (x > xmax) x = INFINITY;
+    if (x < xmin) x = xmin;
+    ev_integrate *best = NULL;
+    double best_err = INFINITY;
+    for (long k = 0; k < c->target_max; k++) {
+        ev_integrate *trial = ev_integrate_copy(g);
+        if (!trial) {
+            st = EV_ENOMEM;
+            break;
+        }
+        double rate = isinf(x) ? INFINITY : pow(10.0, x);
+        unsigned long qs = (unsigned long)((c->par.seed + 1000003UL * (unsigned long)k) & 0xffffffffUL);
+        int reseed = k > 0 || c->has_quench_seed;
+        if (k == 0 && c->has_quench_seed) qs = c->quench_seed;
+        if ((st = ev_integrate_set_quench(trial, rate, reseed, qs))) {
+            ev_integrate_free(trial);
+            break;
+        }
+        char label[48];
+        snprintf(label, sizeof label, "try %ld ", k + 1);
+        if ((st = run(trial, c, pr, argc, argv, -1, label)) || (st = ev_integrate_finish(trial))) {
+            ev_integrate_free(trial);
+            break;
+        }
+        double d = ev_tissue_disorder(trial->t);
+        tl->rate[tl->n] = rate;
+        tl->seed[tl->n] = reseed ? (int64_t)qs : -1;
+        tl->d[tl->n] = d;
+        tl->n++;
+        if (!c->quiet)
+            fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f\n", pr->enabled ? "\n" : "",
+                    prog, D, k + 1, rate, d);
+        double err = fabs(d - D);
+        if (err < best_err) {
+            ev_integrate_free(best);
+            best = trial;
+            best_err = err;
+            tl->best = tl->n - 1;
+        } else {
+            ev_integrate_free(trial);
+        }
+        if (err <= c->d_tol) {
+            tl->reached = 1;
+            break;
+        }
+        /* Next rate: secant between the closest attempts on either side, else a half-decade step. */
+        double lo_x = NAN, lo_d = -INFINITY, hi_x = NAN, hi_d = INFINITY;
+        for (size_t i = 0; i < tl->n; i++) {
+            double xi = isinf(tl->rate[i]) ? xmax + 0.5 : log10(tl->rate[i]);
+            if (tl->d[i] < D && tl->d[i] > lo_d) { lo_d = tl->d[i]; lo_x = xi; }
+            if (tl->d[i] > D && tl->d[i] < hi_d) { hi_d = tl->d[i]; hi_x = xi; }
+        }
+        double xc = isinf(x) ? xmax + 0.5 : x;
+        if (!isnan(lo_x) && !isnan(hi_x)) {
+            xc = lo_x + (D - lo_d) * (hi_x - lo_x) / (hi_d - lo_d);
+        } else if (!isnan(lo_x)) {
+            xc = lo_x + 0.5; /* too ordered: quench faster */
+        } else {
+            xc = hi_x - 0.5; /* too disordered: quench slower */
+        }
+        x = xc > xmax ? INFINITY : (xc < xmin ? xmin : xc);
+    }
+    if (st) {
+        ev_integrate_free(best);
+        return st;
+    }
+    *best_out = best;
+    return EV_OK;
+}
+
+int main(int argc, char **argv)
+{
+    gsl_set_error_handler_off();
+    ev_h5_init();
+    config c;
+    int run_argc = argc;
+    char **run_argv = argv;
+    char *argbuf = NULL;
+    ev_integrate *g = NULL;
+    ev_tissue *lattice = NULL;
+    int code = EV_EXIT_OK;
+
+    /* A resume: the checkpoint's command line defines the run. */
+    config rc;
+    config_default(&rc);
+    int is_resume = 0;
+    for (int i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--resume") || !strncmp(argv[i], "--resume=", 9)) is_resume = 1;
+    if (is_resume) {
+        parse(argc, argv, &rc, 1);
+        if (!rc.resume) bad("--resume needs a value");
+        if (read_checkpoint(rc.resume, &g, &run_argc, &run_argv, &argbuf)) {
+            ev_report_error(prog);
+            return EV_EXIT_INPUT;
+        }
+        reparse_file = rc.resume;
+        parse_run(run_argc, run_argv, &c);
+        reparse_file = NULL;
+        if (rc.out) c.out = rc.out;
+        if (rc.checkpoint) c.checkpoint = rc.checkpoint;
+        c.progress = rc.progress;
+        c.quiet = rc.quiet;
+        if (!isnan(c.target_d)) {
+            fprintf(stderr, "%s: %s: checkpoint of a --target-d run cannot be resumed\n", prog, rc.resume);
+            code = EV_EXIT_INPUT;
+            goto done;
+        }
+    } else {
+        parse_run(argc, argv, &c);
+    }
+    if (check_output_dir(c.out)) {
+        ev_report_error(prog);
+        code = EV_EXIT_INPUT;
+        goto done;
+    }
+    install_signals();
+    double w0 = ev_wall_time();
+    ev_progress pr;
+    ev_progress_init(&pr, c.progress, c.quiet);
+
+    if (!strcmp(c.preset, "hex")) {
+        if (!(lattice = ev_tissue_hex_lattice(c.nx, c.ny))) goto fail;
+        if (write_result(&c, run_argc, run_argv, lattice, NULL, NULL)) goto fail;
+        summary(&c, lattice, NULL, ev_wall_time() - w0);
+        goto done;
+    }
+    if (!g) {
+        if (!(lattice = ev_tissue_hex_lattice(c.nx, c.ny))) goto fail;
+        if (!(g = ev_integrate_alloc(lattice, &c.par))) goto fail;
+    }
+    if (!isnan(c.target_d)) {
+        static target_log tl;
+        ev_integrate *best = NULL;
+        int st = run_target(&c, g, &pr, run_argc, run_argv, &best, &tl);
+        ev_progress_end(&pr);
+        if (st == EV_EINTR) {
+            code = exit_for_signal();
+            goto done;
+        }
+        if (st) goto fail;
+        /* the root attributes describe the sample written */
+        config cw = c;
+        cw.par.quench_rate = best->par.quench_rate;
+        cw.has_quench_seed = tl.seed[tl.best] >= 0;
+        cw.quench_seed = (unsigned long)(tl.seed[tl.best] >= 0 ? tl.seed[tl.best] : 0);
+        if (write_result(&cw, run_argc, run_argv, best->t, best, &tl)) {
+            ev_integrate_free(best);
+            goto fail;
+        }
+        summary(&c, best->t, best, ev_wall_time() - w0);
+        if (!tl.reached) {
+            fprintf(stderr, "%s: target d = %.4f not reached within %ld attempts; wrote the closest sample (d = %.4f)\n",
+                    prog, c.target_d, c.target_max, ev_tissue_disorder(best->t));
+            code = 3;
+        }
+        ev_integrate_free(best);
+        goto done;
+    }
+    /* plain protocol: melt, (reseed), quench, relax */
+    int st = EV_OK;
+    if (c.has_quench_seed && g->step <= g->quench_start) {
+        st = run(g, &c, &pr, run_argc, run_argv, g->quench_start, "");
+        if (!st) ev_ou_seed(g->ou, c.quench_seed);
+    }
+    if (!st) st = run(g, &c, &pr, run_argc, run_argv, -1, "");
+    ev_progress_end(&pr);
+    if (st == EV_EINTR) {
+        code = exit_for_signal();
+        goto done;
+    }
+    if (st || ev_integrate_finish(g)) goto fail;
+    if (write_result(&c, run_argc, run_argv, g->t, g, NULL)) goto fail;
+    summary(&c, g->t, g, ev_wall_time() - w0);
+    goto done;
+fail:
+    ev_report_error(prog);
+    code = EV_EXIT_INPUT;
+done:
+    ev_integrate_free(g);
+    ev_tissue_free(lattice);
+    if (run_argv != argv) free(run_argv);
+    free(argbuf);
+    return code;
+}
