@@ -344,13 +344,18 @@ int ev_integrate_write_checkpoint(hid_t loc, const ev_integrate *g)
         st = ev_h5_write_int32(loc, "checkpoint/edge_c", 2, dims, buf);
     }
     if (!st) {
-        for (size_t i = 0; i < (size_t)t->nc * EV_MAX_SIDES; i++) buf[i] = t->cell_e[i];
+        /* rows padded with -1 beyond each cell's sides (deterministic bytes) */
+        for (int c2 = 0; c2 < t->nc; c2++)
+            for (int j = 0; j < EV_MAX_SIDES; j++)
+                buf[(size_t)c2 * EV_MAX_SIDES + j] = j < t->cell_n[c2] ? t->cell_e[(size_t)c2 * EV_MAX_SIDES + j] : -1;
         dims[0] = (hsize_t)t->nc;
         dims[1] = EV_MAX_SIDES;
         st = ev_h5_write_int32(loc, "checkpoint/cell_e", 2, dims, buf);
     }
     if (!st) {
-        for (size_t i = 0; i < (size_t)t->nv * EV_MAX_DEGREE; i++) buf[i] = t->vert_e[i];
+        for (int v = 0; v < t->nv; v++)
+            for (int k = 0; k < EV_MAX_DEGREE; k++)
+                buf[(size_t)v * EV_MAX_DEGREE + k] = k < t->vert_deg[v] ? t->vert_e[(size_t)v * EV_MAX_DEGREE + k] : -1;
         dims[0] = (hsize_t)t->nv;
         dims[1] = EV_MAX_DEGREE;
         st = ev_h5_write_int32(loc, "checkpoint/vert_e", 2, dims, buf);

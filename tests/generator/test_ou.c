@@ -1,0 +1,86 @@
+/* ev_ou: the exact OU update has stationary variance sigma^2 and
+ * autocorrelation sigma^2 e^(-t/tau), for any step, here checked with
+ * n = 40000 independent tensions. Bounds are 5 standard errors of the
+ * estimators: var(x^2) = 2 sigma^4, var(x(0) x(t)) = sigma^4 (1 + rho^2). */
+#include "epivae.h"
+#include "../ev_test.h"
+
+#include <gsl/gsl_errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    const int n = 40000;
+    const double sigma = 0.5, tau = 1.0, s2 = sigma * sigma;
+    double dts[] = {1e-3, 0.05, 0.5};
+    for (int k = 0; k < 3; k++) {
+        double dt = dts[k];
+        ev_ou *ou = ev_ou_alloc(n, tau, 42 + k);
+        /* from zero: variance sigma^2 (1 - e^(-2t/tau)) at t = 0.5 */
+        int steps_half = (int)llround(0.5 / dt);
+        for (int s = 0; s < steps_half; s++) ev_ou_step(ou, dt, sigma);
+        double v = 0;
+        for (int i = 0; i < n; i++) v += ou->x[i] * ou->x[i];
+        v /= n;
+        double ve = s2 * (1 - exp(-1.0));
+        CHECK(fabs(v - ve) <= 5 * sqrt(2.0 / n) * ve, "dt %g: variance at t=0.5 %g, exact %g", dt, v, ve);
+        /* stationary: run 10 tau more (for the smallest step, whose relaxation
+         * was checked above, start from a stationary draw to keep the test fast) */
+        if (dt < 0.01) ev_ou_draw_stationary(ou, sigma);
+        else
+            for (int s = 0; s < (int)llround(10.0 / dt); s++) ev_ou_step(ou, dt, sigma);
+        double *x0 = malloc(n * sizeof *x0);
+        memcpy(x0, ou->x, n * sizeof *x0);
+        double m = 0;
+        v = 0;
+        for (int i = 0; i < n; i++) {
+            m += x0[i];
+            v += x0[i] * x0[i];
+        }
+        m /= n;
+        v /= n;
+        fprintf(stderr, "dt %g: stationary mean %.4g, variance %.5g (sigma^2 = %g, 5 s.e. = %.2g)\n", dt, m, v, s2,
+                5 * sqrt(2.0 / n) * s2);
+        CHECK(fabs(m) <= 5 * sigma / sqrt(n), "dt %g: mean %g", dt, m);
+        CHECK(fabs(v - s2) <= 5 * sqrt(2.0 / n) * s2, "dt %g: variance %g vs %g", dt, v, s2);
+        /* autocorrelation at lags 0.5, 1, 2 tau */
+        double lags[] = {0.5, 1.0, 2.0}, t = 0;
+        for (int j = 0; j < 3; j++) {
+            while (t < lags[j] - 1e-9) {
+                ev_ou_step(ou, dt, sigma);
+                t += dt;
+            }
+            double c = 0;
+            for (int i = 0; i < n; i++) c += x0[i] * ou->x[i];
+            c /= n;
+            double rho = exp(-lags[j] / tau), ce = s2 * rho;
+            double se = s2 * sqrt((1 + rho * rho) / n);
+            fprintf(stderr, "dt %g: C(%g) = %.5f, exact %.5f (5 s.e. = %.2g)\n", dt, lags[j], c, ce, 5 * se);
+            CHECK(fabs(c - ce) <= 5 * se, "dt %g: C(%g) = %g, exact %g", dt, lags[j], c, ce);
+        }
+        free(x0);
+        ev_ou_free(ou);
+    }
+    /* sigma = 0: pure exponential decay, no randomness */
+    ev_ou *ou = ev_ou_alloc(3, 2.0, 1);
+    ou->x[0] = 1.0;
+    ou->x[1] = -2.0;
+    for (int s = 0; s < 1000; s++) ev_ou_step(ou, 1e-3, 0.0);
+    CHECK_CLOSE(ou->x[0], exp(-0.5), 1e-12, "decay");
+    CHECK_CLOSE(ou->x[1], -2 * exp(-0.5), 1e-12, "decay");
+    /* state save/restore reproduces the stream */
+    size_t size;
+    const void *st = ev_ou_rng_state(ou, &size);
+    unsigned char *copy = malloc(size);
+    memcpy(copy, st, size);
+    double a = ev_ou_gaussian(ou, 1.0);
+    CHECK(ev_ou_rng_restore(ou, ev_ou_rng_name(ou), copy, size) == EV_OK, "restore");
+    CHECK(ev_ou_gaussian(ou, 1.0) == a, "restored generator differs");
+    CHECK(ev_ou_rng_restore(ou, "mt19937", copy, size) != EV_OK, "restore accepted a wrong generator name");
+    free(copy);
+    ev_ou_free(ou);
+    ev_ou_free(NULL);
+    return ev_test_finish("test_ou");
+}
