@@ -9,6 +9,12 @@
 #include "ev_integrate.h"
 
 /* relaxer physics */
+#include "ev_prism.h"
+#include "ev_vae.h"
+#include "ev_projected.h"
+#include "ev_minimize.h"
+#include "ev_sweep_io.h"
+#include "ev_relax.h"
 
 /* analysis */
 
