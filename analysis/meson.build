@@ -1,1 +1,2 @@
-# analysis: filled in by its issue
+# epivae-analyze: a thin tool over libepivae (docs/analysis.md).
+epivae_analyze = executable('epivae-analyze', 'main.c', dependencies : epivae_dep, install : true)

@@ -5,7 +5,7 @@ core_sources += files()
 # Relaxer physics: 3D prism geometry, VAE and projected energies, minimizers, theory, sweep I/O.
 core_sources += files()
 # Analysis: statistics, structure factor, fits.
-core_sources += files()
+core_sources += files('tissue_stats.c', 'structure.c', 'atable.c', 'sweep_analysis.c', 'fit.c')
 
 epivae_lib = library('epivae', core_sources,
   dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep],

@@ -1,0 +1,872 @@
+/* epivae-analyze — statistics of tissues and sweeps (docs/analysis.md).
+ *
+ * Every input file becomes one result section (scalars + tables, see
+ * ev_atable); several files add a cross-file table and the mean-field checks.
+ * Output: "key: value" summary on stdout (stderr when -o -), --json, -o HDF5
+ * (schema epivae-analysis, docs/FORMAT-analysis.md), --tsv DIR. */
+#include "epivae.h"
+
+#include <errno.h>
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define PROG "epivae-analyze"
+#define ANALYSIS_SCHEMA "epivae-analysis"
+#define ANALYSIS_SCHEMA_VERSION 1
+#define MAX_FILES 4096
+
+typedef struct {
+    const char *out, *tsv;
+    int json, table, quiet;
+    double threshold;
+    long bins;
+    long step;        /* -1: not given */
+    double xi_pick;   /* NAN: not given */
+    double q_star;    /* NAN: not given */
+    double sk_spacing;
+} options;
+
+static void usage(void)
+{
+    printf("Usage: " PROG " [options] FILE...\n"
+           "Analyse epivae tissue files (schema epivae-tissue) and sweep files (epivae-sweep).\n"
+           "FILE '-' reads one file from standard input.\n\n"
+           "Tissue: cell count, d = 1 - f6, P(n), <n>, area/perimeter/shape-index p = P/sqrt(A)\n"
+           "  histograms, Lewis's law, Aboav-Weaire m(n), hexatic |psi6|, structure factor S(k).\n"
+           "Sweep: per-step compatibility (|<p>-p0| < threshold) and max_k |p_k-p0|, q_min, q*\n"
+           "  (bracket, extrapolation, threshold sensitivity), xi-sweep window [xi-, xi+] beside\n"
+           "  Eq. 7 from q* and q6, xi* = q*/4, S0* = 3 2^(-1/3) q*^(2/3), boundary S0(xi),\n"
+           "  energy per cell beside F(xi) and W_floppy, cell-area and p distributions at a step.\n"
+           "Several files: a table (one row a file) and the mean-field checks: |Xi+-| = a T^beta\n"
+           "  from xi sweeps at several S0, chi+- from free-box states against gamma, and the\n"
+           "  critical isotherm at T = 0 (see docs/analysis.md).\n\n"
+           "Options:\n"
+           "  -o FILE|-         write every table to an HDF5 file (schema epivae-analysis);\n"
+           "                    with '-' the file goes to stdout and the summary to stderr\n"
+           "  --tsv DIR         write every table as tab-separated text into DIR (created)\n"
+           "  --json            summary as JSON instead of key: value lines\n"
+           "  --table           print only the cross-file table (TSV, one row a file)\n"
+           "  --threshold X     compatibility threshold on |<p>-p0| and |p_k-p0| (default %g)\n"
+           "  --bins N          histogram bins (default 50)\n"
+           "  --step I          sweep row for the cell-area/p distributions (default: last row)\n"
+           "  --xi X            ... or the row whose xi is nearest X\n"
+           "  --q-star Q        q* for the theory (Eq. 7 window, xi*, S0*, mean-field T);\n"
+           "                    default: each sweep's measured q*, and q6 for the mean-field checks\n"
+           "  --sk-spacing H    S(k) grid spacing in units of the cell spacing sqrt(area/nc) (default 0.1)\n"
+           "  --quiet           no warnings on stderr\n"
+           "  --progress        accepted for uniformity (the analysis is fast)\n"
+           "  --help, --version\n",
+           EV_SWEEP_ANALYSIS_THRESHOLD);
+}
+
+/* ---- helpers ---- */
+
+static int add_hist(ev_atable_section *s, const char *name, const gsl_histogram *h)
+{
+    size_t nb = gsl_histogram_bins(h);
+    double *buf = malloc(4 * (nb + 1) * sizeof *buf);
+    if (!buf) return ev_error_set(EV_ENOMEM, "out of memory");
+    double *lo = buf, *hi = buf + nb + 1, *cnt = buf + 2 * (nb + 1), *den = buf + 3 * (nb + 1);
+    double total = gsl_histogram_sum(h);
+    for (size_t i = 0; i < nb; i++) {
+        gsl_histogram_get_range(h, i, &lo[i], &hi[i]);
+        cnt[i] = gsl_histogram_get(h, i);
+        den[i] = total > 0 ? cnt[i] / (total * (hi[i] - lo[i])) : NAN;
+    }
+    const char *names[] = {"lower", "upper", "count", "density"};
+    const double *cols[] = {lo, hi, cnt, den};
+    int st = ev_atable_table(s, name, 4, names, nb, cols);
+    free(buf);
+    return st;
+}
+
+/* "5:0.12 6:0.7 ..." for n in [lo, hi] */
+static void nlist(char *buf, size_t size, int lo, int hi, const double *v)
+{
+    size_t k = 0;
+    buf[0] = '\0';
+    for (int n = lo; n <= hi && k < size; n++) {
+        if (isnan(v[n])) continue;
+        k += (size_t)snprintf(buf + k, size - k, "%s%d:%.6g", k ? " " : "", n, v[n]);
+    }
+}
+
+static int add_sidedness(ev_atable_section *s, const char *name, const ev_tissue_stats *ts)
+{
+    int m = ts->n_hi - ts->n_lo + 1;
+    double *buf = malloc(6 * (size_t)m * sizeof *buf);
+    if (!buf) return ev_error_set(EV_ENOMEM, "out of memory");
+    double *c[6];
+    for (int j = 0; j < 6; j++) c[j] = buf + (size_t)j * m;
+    for (int i = 0; i < m; i++) {
+        int n = ts->n_lo + i;
+        c[0][i] = n;
+        c[1][i] = (double)ts->count[n];
+        c[2][i] = ts->P[n];
+        c[3][i] = ts->lewis_area[n];
+        c[4][i] = ts->lewis_sd[n];
+        c[5][i] = ts->aboav_m[n];
+    }
+    const char *names[] = {"n", "count", "P", "lewis_area", "lewis_area_sd", "aboav_m"};
+    int st = ev_atable_table(s, name, 6, names, (size_t)m, (const double *const *)c);
+    free(buf);
+    return st;
+}
+
+/* Tissue statistics and S(k) into s. full = 1 for a tissue file (everything),
+ * 0 for the /input of a sweep (scalars and sidedness only). */
+static int add_tissue(ev_atable_section *s, const ev_tissue *t, const options *o, int full)
+{
+    ev_tissue_stats *ts = NULL;
+    ev_structure *sk = NULL;
+    int st = ev_tissue_stats_compute(t, (size_t)o->bins, &ts);
+    if (st) return st;
+    char buf[1024];
+    ev_atable_int(s, "nc", t->nc);
+    ev_atable_num(s, "d", ts->d);
+    ev_atable_num(s, "mean_n", ts->mean_n);
+    ev_atable_num(s, "mu2", ts->mu2);
+    nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->P);
+    ev_atable_str(s, "P_n", buf);
+    ev_atable_num(s, "psi6_local", ts->psi6_local);
+    ev_atable_num(s, "psi6_global", ts->psi6_global);
+    if (full) {
+        ev_atable_int(s, "nv", t->nv);
+        ev_atable_num(s, "box_x", t->box[0]);
+        ev_atable_num(s, "box_y", t->box[1]);
+        ev_atable_int(s, "n_min", ts->n_lo);
+        ev_atable_int(s, "n_max", ts->n_hi);
+        double wsum = 0;
+        for (int n = ts->n_lo; n <= ts->n_hi; n++)
+            if (ts->count[n]) wsum += ts->P[n] * n * ts->aboav_m[n];
+        ev_atable_num(s, "aboav_weaire_sum", wsum); /* = <n^2> (Weaire) */
+        ev_atable_num(s, "mean_n2", ts->mu2 + ts->mean_n * ts->mean_n);
+        nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->lewis_area);
+        ev_atable_str(s, "lewis_area_n", buf);
+        nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->aboav_m);
+        ev_atable_str(s, "aboav_m_n", buf);
+        ev_atable_num(s, "area_mean", ts->area_mean);
+        ev_atable_num(s, "area_sd", ts->area_sd);
+        ev_atable_num(s, "perimeter_mean", ts->perim_mean);
+        ev_atable_num(s, "perimeter_sd", ts->perim_sd);
+        ev_atable_num(s, "shape_mean", ts->shape_mean);
+        ev_atable_num(s, "shape_sd", ts->shape_sd);
+        ev_atable_num(s, "shape_min", ts->shape_min);
+        ev_atable_num(s, "shape_max", ts->shape_max);
+        ev_atable_num(s, "q6", ev_theory_q6());
+        double a_c = sqrt(t->box[0] * t->box[1] / t->nc);
+        sk = ev_structure_alloc(t->box, 0, 0, o->sk_spacing * a_c);
+        if (!sk) {
+            st = EV_ENOMEM;
+            goto done;
+        }
+        if ((st = ev_structure_compute(sk, t->nc, ts->centroid))) goto done;
+        ev_atable_num(s, "sk_peak_k", sk->peak_k);
+        ev_atable_num(s, "sk_peak_S", sk->peak_S);
+        ev_atable_num(s, "sk_kmax", sk->kmax);
+        ev_atable_num(s, "sk_dk", sk->dk);
+        ev_atable_strf(s, "sk_grid", "%dx%d", sk->mx, sk->my);
+        if ((st = add_sidedness(s, "sidedness", ts))) goto done;
+        if ((st = add_hist(s, "hist_area", ts->h_area))) goto done;
+        if ((st = add_hist(s, "hist_perimeter", ts->h_perim))) goto done;
+        if ((st = add_hist(s, "hist_shape", ts->h_shape))) goto done;
+        /* S(k), non-empty bins */
+        size_t m = 0;
+        double *kb = malloc(3 * ((size_t)sk->nbins + 1) * sizeof *kb);
+        if (!kb) {
+            st = ev_error_set(EV_ENOMEM, "out of memory");
+            goto done;
+        }
+        double *Sb = kb + sk->nbins + 1, *cb = kb + 2 * (sk->nbins + 1);
+        for (int b = 0; b < sk->nbins; b++)
+            if (sk->count[b]) {
+                kb[m] = sk->k[b];
+                Sb[m] = sk->S[b];
+                cb[m++] = (double)sk->count[b];
+            }
+        const char *skn[] = {"k", "S", "count"};
+        const double *skc[] = {kb, Sb, cb};
+        st = ev_atable_table(s, "structure_factor", 3, skn, m, skc);
+        free(kb);
+        if (st) goto done;
+        /* per cell */
+        size_t nc = (size_t)t->nc;
+        double *cb2 = malloc(3 * nc * sizeof *cb2);
+        if (!cb2) {
+            st = ev_error_set(EV_ENOMEM, "out of memory");
+            goto done;
+        }
+        double *nn = cb2, *cx = cb2 + nc, *cy = cb2 + 2 * nc;
+        for (size_t c = 0; c < nc; c++) {
+            nn[c] = t->cell_n[c];
+            cx[c] = ts->centroid[2 * c];
+            cy[c] = ts->centroid[2 * c + 1];
+        }
+        const char *cn[] = {"n", "area", "perimeter", "shape", "psi6", "cx", "cy"};
+        const double *cc[] = {nn, ts->area, ts->perimeter, ts->shape, ts->psi6, cx, cy};
+        st = ev_atable_table(s, "cells", 7, cn, nc, cc);
+        free(cb2);
+    } else {
+        st = add_sidedness(s, "input_sidedness", ts);
+    }
+done:
+    ev_structure_free(sk);
+    ev_tissue_stats_free(ts);
+    return st;
+}
+
+static void warn(const options *o, const char *file, const char *msg)
+{
+    if (!o->quiet) fprintf(stderr, PROG ": warning: %s: %s\n", file, msg);
+}
+
+static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, const options *o, const char *name)
+{
+    ev_sweep_analysis_result *r = NULL;
+    int st = ev_sweep_analysis_run(d, o->threshold, isnan(o->q_star) ? NAN : o->q_star, (int)o->step, o->xi_pick,
+                                   (size_t)o->bins, &r);
+    if (st) return st;
+    ev_atable_str(s, "model", d->model);
+    ev_atable_str(s, "control", d->control_name);
+    ev_atable_int(s, "n_rows", d->n);
+    ev_atable_int(s, "nc", d->nc);
+    ev_atable_num(s, "S0", d->S0);
+    ev_atable_num(s, "gamma", d->gamma);
+    ev_atable_num(s, "kV", d->kV);
+    ev_atable_int(s, "free_box", d->free_box);
+    if (d->input && (st = add_tissue(s, d->input, o, 0))) goto done;
+    ev_atable_num(s, "threshold", r->threshold);
+    ev_atable_int(s, "n_unconverged", r->n_unconverged);
+    ev_atable_int(s, "n_compatible", r->n_compatible);
+    ev_atable_int(s, "n_all_match", r->n_all_match);
+    ev_atable_int(s, "n_refined", r->n_refined);
+    ev_atable_num(s, "q_min", r->q_min);
+    ev_atable_num(s, "q_min_control", r->q_min_control);
+    ev_atable_num(s, "q_min_p0", r->q_min_p0);
+    ev_atable_int(s, "q_min_row", r->q_min_row);
+    ev_atable_num(s, "q_star", r->q_star);
+    ev_atable_num(s, "q_star_lower", r->q_star_lower);
+    ev_atable_num(s, "q_star_err", r->q_star_err);
+    ev_atable_num(s, "q_star_extrap", r->q_star_extrap);
+    ev_atable_int(s, "q_star_row", r->q_star_row);
+    ev_atable_int(s, "q_star_isolated", r->n_isolated);
+    ev_atable_num(s, "q_star_threshold_div10", r->q_star_thr_lo);
+    ev_atable_num(s, "q_star_threshold_mul10", r->q_star_thr_hi);
+    ev_atable_num(s, "q_ref", r->q_ref);
+    ev_atable_num(s, "xi_star", r->xi_star);
+    ev_atable_num(s, "S0_star", r->S0_star);
+    ev_atable_num(s, "S0_star_gamma", r->S0_star_gamma);
+    if (strcmp(d->control_name, "xi") == 0) {
+        ev_atable_int(s, "n_windows", r->n_windows);
+        ev_atable_num(s, "xi_minus", r->xi_minus);
+        ev_atable_num(s, "xi_minus_out", r->xi_minus_out);
+        ev_atable_num(s, "xi_minus_est", r->xi_minus_est);
+        ev_atable_num(s, "xi_minus_err", r->xi_minus_err);
+        ev_atable_num(s, "xi_plus", r->xi_plus);
+        ev_atable_num(s, "xi_plus_out", r->xi_plus_out);
+        ev_atable_num(s, "xi_plus_est", r->xi_plus_est);
+        ev_atable_num(s, "xi_plus_err", r->xi_plus_err);
+        ev_atable_num(s, "theory_xi_minus_qref", r->th_xi_minus);
+        ev_atable_num(s, "theory_xi_plus_qref", r->th_xi_plus);
+        ev_atable_num(s, "theory_xi_minus_q6", r->th6_xi_minus);
+        ev_atable_num(s, "theory_xi_plus_q6", r->th6_xi_plus);
+    }
+    ev_atable_num(s, "energy_floppy_max_dev", r->floppy_max_dev);
+    ev_atable_num(s, "energy_rigid_max_dev", r->rigid_max_dev);
+    ev_atable_int(s, "step", r->step);
+    ev_atable_num(s, "step_control", d->control[r->step]);
+    ev_atable_num(s, "step_xi", d->xi[r->step]);
+    ev_atable_num(s, "step_area_mean", r->step_area_mean);
+    ev_atable_num(s, "step_area_sd", r->step_area_sd);
+    ev_atable_num(s, "step_area_min", r->step_area_min);
+    ev_atable_num(s, "step_area_max", r->step_area_max);
+    ev_atable_num(s, "step_p_mean", r->step_p_mean);
+    ev_atable_num(s, "step_p_sd", r->step_p_sd);
+    ev_atable_num(s, "step_p_min", r->step_p_min);
+    ev_atable_num(s, "step_p_max", r->step_p_max);
+    if (r->n_unconverged) {
+        char m[256];
+        snprintf(m, sizeof m, "%d step(s) did not converge and were not classified", r->n_unconverged);
+        warn(o, name, m);
+    }
+    if (isnan(r->q_star)) warn(o, name, "no q*: the highest p0 of the sweep has cells off p0");
+    else if (isnan(r->q_star_lower)) warn(o, name, "q* is not bracketed: the lowest p0 already matches");
+    if (r->n_isolated) warn(o, name, "matching steps below q* (noise?): see q_star_isolated");
+
+    /* steps table */
+    int n = d->n;
+    double *buf = malloc(16 * ((size_t)n + 1) * sizeof *buf);
+    if (!buf) {
+        st = ev_error_set(EV_ENOMEM, "out of memory");
+        goto done;
+    }
+    double *c[16];
+    for (int j = 0; j < 16; j++) c[j] = buf + (size_t)j * (n + 1);
+    for (int i = 0; i < n; i++) {
+        c[0][i] = i;
+        c[1][i] = d->control[i];
+        c[2][i] = d->xi[i];
+        c[3][i] = d->p0[i];
+        c[4][i] = d->mean_p[i];
+        c[5][i] = r->dev_mean[i];
+        c[6][i] = r->dev_max[i];
+        c[7][i] = d->converged[i];
+        c[8][i] = r->cls[i];
+        c[9][i] = r->all_match[i];
+        c[10][i] = d->refined ? d->refined[i] : 0;
+        c[11][i] = d->energy[i];
+        c[12][i] = r->energy_cell[i];
+        c[13][i] = r->F[i];
+        c[14][i] = r->W_floppy[i];
+        c[15][i] = d->max_force ? d->max_force[i] : NAN;
+    }
+    const char *names[] = {"row", "control", "xi", "p0", "mean_p", "dev_mean", "dev_max", "converged",
+                           "compatible", "all_match", "refined", "energy", "energy_cell", "F", "W_floppy",
+                           "max_force"};
+    st = ev_atable_table(s, "steps", 16, names, (size_t)n, (const double *const *)c);
+    free(buf);
+    if (st) goto done;
+    /* boundary S0(xi) from q_ref (Eq. 7) */
+    if (isfinite(r->q_ref)) {
+        enum { NB = 281 };
+        double xb[NB], s0[NB], sg[NB];
+        double g = isnan(d->gamma) ? 0.0 : d->gamma;
+        for (int i = 0; i < NB; i++) {
+            xb[i] = 0.2 + 0.01 * i;
+            s0[i] = ev_theory_boundary_S0(xb[i], r->q_ref, 0.0);
+            sg[i] = ev_theory_boundary_S0(xb[i], r->q_ref, g);
+        }
+        const char *bn[] = {"xi", "S0_gamma0", "S0_gamma"};
+        const double *bc[] = {xb, s0, sg};
+        if ((st = ev_atable_table(s, "boundary", 3, bn, NB, bc))) goto done;
+    }
+    if ((st = add_hist(s, "step_hist_p", r->h_p))) goto done;
+    if (r->h_area && (st = add_hist(s, "step_hist_area", r->h_area))) goto done;
+done:
+    ev_sweep_analysis_result_free(r);
+    return st;
+}
+
+/* Analyse one file into a new section; a sweep's rows are handed back in
+ * *data (NULL for a tissue) for the cross-file mean-field checks. */
+static int analyze_file(const char *path, const options *o, ev_atable_section **out, ev_sweep_analysis_data **data)
+{
+    *out = NULL;
+    *data = NULL;
+    const char *name = strcmp(path, "-") == 0 ? "<stdin>" : path;
+    hid_t f;
+    int st = ev_h5_open_read(path, &f);
+    if (st) return ev_error_prefix(st, "%s", name);
+    char schema[256] = "";
+    ev_tissue *t = NULL;
+    ev_sweep_analysis_data *d = NULL;
+    ev_atable_section *s = NULL;
+    if (H5Aexists(f, "schema") <= 0) {
+        st = ev_error_set(EV_ESCHEMA, "no 'schema' attribute: not an epivae file (expected epivae-tissue or epivae-sweep)");
+        goto done;
+    }
+    if (ev_h5_attr_read_string(f, "schema", schema, sizeof schema)) {
+        st = ev_error_set(EV_ESCHEMA, "unreadable 'schema' attribute");
+        goto done;
+    }
+    int is_tissue = strcmp(schema, EV_TISSUE_SCHEMA) == 0, is_sweep = strcmp(schema, EV_SWEEP_SCHEMA) == 0;
+    if (!is_tissue && !is_sweep) {
+        st = ev_error_set(EV_ESCHEMA, "schema is '%s'; " PROG " reads epivae-tissue and epivae-sweep files", schema);
+        goto done;
+    }
+    int version = 0;
+    if ((st = ev_h5_check_schema(f, schema, &version))) goto done;
+    s = ev_atable_alloc("file");
+    if (!s) {
+        st = EV_ENOMEM;
+        goto done;
+    }
+    ev_atable_str(s, "file", name);
+    ev_atable_str(s, "schema", schema);
+    ev_atable_int(s, "schema_version", version);
+    if (is_tissue) {
+        if ((st = ev_tissue_read(f, &t))) goto done;
+        st = add_tissue(s, t, o, 1);
+    } else {
+        if ((st = ev_sweep_analysis_read(f, &d))) goto done;
+        st = add_sweep(s, d, o, name);
+    }
+done:
+    H5Fclose(f);
+    ev_tissue_free(t);
+    if (st) {
+        ev_sweep_analysis_data_free(d);
+        ev_atable_free(s);
+        return ev_error_prefix(st, "%s", name);
+    }
+    *out = s;
+    *data = d;
+    return EV_OK;
+}
+
+/* ---- cross-file table ---- */
+
+static const char *const table_num_cols[] = {
+    "nc", "d", "mean_n", "psi6_global", "n_rows", "S0", "gamma", "free_box", "q_min", "q_min_control",
+    "q_star", "q_star_lower", "q_star_err", "q_star_extrap", "xi_star", "S0_star", "xi_minus", "xi_minus_est",
+    "xi_minus_err", "xi_plus", "xi_plus_est", "xi_plus_err", "theory_xi_minus_qref", "theory_xi_plus_qref",
+    "theory_xi_minus_q6", "theory_xi_plus_q6", "n_unconverged", "sk_peak_k", "shape_mean"};
+static const char *const table_str_cols[] = {"file", "schema", "model", "control"};
+
+static int build_table(ev_atable_section **secs, int nf, ev_atable_section *tab)
+{
+    enum { NNUM = sizeof table_num_cols / sizeof *table_num_cols, NSTR = 4 };
+    double *buf = malloc((size_t)(NNUM + 1) * (nf + 1) * sizeof *buf);
+    const char **sv = malloc((size_t)(nf + 1) * sizeof *sv);
+    if (!buf || !sv) {
+        free(buf);
+        free(sv);
+        return ev_error_set(EV_ENOMEM, "out of memory");
+    }
+    double *cols[NNUM + 1];
+    const char *names[NNUM + 1];
+    names[0] = "index";
+    cols[0] = buf;
+    for (int i = 0; i < nf; i++) cols[0][i] = i;
+    for (int j = 0; j < NNUM; j++) {
+        names[j + 1] = table_num_cols[j];
+        cols[j + 1] = buf + (size_t)(j + 1) * (nf + 1);
+        for (int i = 0; i < nf; i++)
+            if (!ev_atable_get_num(secs[i], table_num_cols[j], &cols[j + 1][i])) cols[j + 1][i] = NAN;
+    }
+    int st = ev_atable_table(tab, "files", NNUM + 1, names, (size_t)nf, (const double *const *)cols);
+    for (int j = 0; j < NSTR && !st; j++) {
+        for (int i = 0; i < nf; i++) {
+            sv[i] = ev_atable_get_str(secs[i], table_str_cols[j]);
+            if (!sv[i]) sv[i] = "";
+        }
+        st = ev_atable_table_strcol(tab, "files", table_str_cols[j], sv);
+    }
+    free(buf);
+    free(sv);
+    return st;
+}
+
+/* The table as TSV on f: string columns first, then numbers. */
+static void print_table_tsv(FILE *f, ev_atable_section **secs, int nf)
+{
+    enum { NNUM = sizeof table_num_cols / sizeof *table_num_cols };
+    for (int j = 0; j < 4; j++) fprintf(f, "%s\t", table_str_cols[j]);
+    for (int j = 0; j < NNUM; j++) fprintf(f, "%s%s", table_num_cols[j], j + 1 < NNUM ? "\t" : "\n");
+    for (int i = 0; i < nf; i++) {
+        for (int j = 0; j < 4; j++) {
+            const char *v = ev_atable_get_str(secs[i], table_str_cols[j]);
+            fprintf(f, "%s\t", v ? v : "");
+        }
+        for (int j = 0; j < NNUM; j++) {
+            double v;
+            if (!ev_atable_get_num(secs[i], table_num_cols[j], &v)) v = NAN;
+            if (isnan(v)) fputs("nan", f);
+            else fprintf(f, "%.10g", v);
+            fputs(j + 1 < NNUM ? "\t" : "\n", f);
+        }
+    }
+}
+
+/* ---- mean-field checks ---- */
+
+typedef struct {
+    double S0, gamma, xi;
+} eq_point;
+
+static int cmp_eq(const void *a, const void *b)
+{
+    const eq_point *x = a, *y = b;
+    if (x->S0 != y->S0) return x->S0 < y->S0 ? -1 : 1;
+    return (x->gamma > y->gamma) - (x->gamma < y->gamma);
+}
+
+/* Returns 1 when anything was measured (section filled), 0 when no file
+ * qualifies, <0 never (errors are returned as status > 0 via *st). */
+static int mean_field(ev_atable_section **secs, ev_sweep_analysis_data **data, int nf, const options *o,
+                      ev_atable_section *mf, int *stp)
+{
+    int st = EV_OK, any = 0;
+    const double q = isnan(o->q_star) ? ev_theory_q6() : o->q_star;
+    const double xs = ev_theory_xi_star(q), S0s = ev_theory_S0_star(q, 0.0);
+    ev_atable_num(mf, "q", q);
+    ev_atable_num(mf, "xi_star", xs);
+    ev_atable_num(mf, "S0_star", S0s);
+
+    /* (1) window amplitudes from xi sweeps at gamma = 0 */
+    double *buf = malloc(8 * ((size_t)nf + 1) * sizeof *buf);
+    eq_point *pts = NULL;
+    size_t npts = 0, cap = 0;
+    if (!buf) return *stp = ev_error_set(EV_ENOMEM, "out of memory"), 0;
+    double *S0v = buf, *T = buf + nf + 1, *Xm = buf + 2 * (nf + 1), *Xme = buf + 3 * (nf + 1),
+           *Xp = buf + 4 * (nf + 1), *Xpe = buf + 5 * (nf + 1), *xm = buf + 6 * (nf + 1), *xp = buf + 7 * (nf + 1);
+    size_t m = 0;
+    for (int i = 0; i < nf; i++) {
+        ev_sweep_analysis_data *d = data[i];
+        if (!d || strcmp(d->control_name, "xi") != 0 || d->free_box == 1 || !isfinite(d->S0)) continue;
+        if (isfinite(d->gamma) && fabs(d->gamma) > 1e-12) continue;
+        double a, b, ae, be;
+        if (!ev_atable_get_num(secs[i], "xi_minus_est", &a) || !ev_atable_get_num(secs[i], "xi_plus_est", &b) ||
+            !isfinite(a) || !isfinite(b))
+            continue;
+        ev_atable_get_num(secs[i], "xi_minus_err", &ae);
+        ev_atable_get_num(secs[i], "xi_plus_err", &be);
+        if (!(d->S0 > S0s)) continue;
+        S0v[m] = d->S0;
+        T[m] = d->S0 - S0s;
+        xm[m] = a;
+        xp[m] = b;
+        Xm[m] = xs - a;
+        Xp[m] = b - xs;
+        Xme[m] = ae;
+        Xpe[m] = be;
+        m++;
+    }
+    if (m >= 2) {
+        any = 1;
+        int weighted = 1;
+        for (size_t i = 0; i < m; i++)
+            if (!(Xme[i] > 0 && Xpe[i] > 0)) weighted = 0;
+        ev_fit_result fm, fp;
+        int s1 = ev_fit_power_law(m, T, Xm, weighted ? Xme : NULL, &fm);
+        int s2 = ev_fit_power_law(m, T, Xp, weighted ? Xpe : NULL, &fp);
+        ev_atable_int(mf, "window_n", (int64_t)m);
+        ev_atable_int(mf, "window_weighted", weighted);
+        ev_atable_num(mf, "window_theory_a", ev_theory_xi_amplitude());
+        ev_atable_num(mf, "window_theory_beta", 0.5);
+        if (!s1) {
+            ev_atable_num(mf, "Xi_minus_a", fm.a);
+            ev_atable_num(mf, "Xi_minus_a_err", fm.a_err);
+            ev_atable_num(mf, "Xi_minus_beta", fm.b);
+            ev_atable_num(mf, "Xi_minus_beta_err", fm.b_err);
+        }
+        if (!s2) {
+            ev_atable_num(mf, "Xi_plus_a", fp.a);
+            ev_atable_num(mf, "Xi_plus_a_err", fp.a_err);
+            ev_atable_num(mf, "Xi_plus_beta", fp.b);
+            ev_atable_num(mf, "Xi_plus_beta_err", fp.b_err);
+        }
+        const char *wn[] = {"S0", "T", "xi_minus", "xi_plus", "Xi_minus", "Xi_minus_err", "Xi_plus", "Xi_plus_err"};
+        const double *wc[] = {S0v, T, xm, xp, Xm, Xme, Xp, Xpe};
+        if ((st = ev_atable_table(mf, "window", 8, wn, m, wc))) goto done;
+    }
+
+    /* (2) equilibrium states against gamma: control "gamma" rows, or one
+     * free-box file per gamma (its last converged row) */
+    for (int i = 0; i < nf; i++) {
+        ev_sweep_analysis_data *d = data[i];
+        if (!d || !isfinite(d->S0)) continue;
+        int by_rows = strcmp(d->control_name, "gamma") == 0;
+        if (!by_rows && !(d->free_box == 1 && isfinite(d->gamma))) continue;
+        for (int k = d->n - 1; k >= 0; k--) {
+            if (!d->converged[k]) continue;
+            if (npts == cap) {
+                cap = cap ? 2 * cap : 64;
+                eq_point *np = realloc(pts, cap * sizeof *np);
+                if (!np) {
+                    st = ev_error_set(EV_ENOMEM, "out of memory");
+                    goto done;
+                }
+                pts = np;
+            }
+            pts[npts++] = (eq_point){d->S0, by_rows ? d->control[k] : d->gamma, d->xi[k]};
+            if (!by_rows) break;
+        }
+    }
+    if (npts >= 2) {
+        qsort(pts, npts, sizeof *pts, cmp_eq);
+        double *g = malloc(2 * npts * sizeof *g);
+        int ng = 0, cap2 = 16;
+        double *cs = malloc((size_t)cap2 * 9 * sizeof *cs);
+        if (!g || !cs) {
+            free(g);
+            free(cs);
+            st = ev_error_set(EV_ENOMEM, "out of memory");
+            goto done;
+        }
+        double *xv = g + npts;
+        double amp_m = 0, amp_p = 0;
+        int n_m = 0, n_p = 0;
+        for (size_t a = 0; a < npts;) {
+            size_t b = a;
+            while (b < npts && fabs(pts[b].S0 - pts[a].S0) < 1e-9) b++;
+            size_t k = b - a;
+            for (size_t j = 0; j < k; j++) {
+                g[j] = pts[a + j].gamma;
+                xv[j] = pts[a + j].xi;
+            }
+            double Tg = pts[a].S0 - S0s;
+            if (k >= 2) {
+                if (ng == cap2) {
+                    cap2 *= 2;
+                    double *nc2 = realloc(cs, (size_t)cap2 * 9 * sizeof *cs);
+                    if (!nc2) break;
+                    cs = nc2;
+                }
+                double *row = cs + (size_t)ng * 9;
+                for (int j = 0; j < 9; j++) row[j] = NAN;
+                row[0] = pts[a].S0;
+                row[1] = Tg;
+                row[2] = (double)k;
+                if (fabs(Tg) < 1e-6) {
+                    for (size_t j = 0; j < k; j++) xv[j] -= xs;
+                    ev_fit_isotherm iso;
+                    if (ev_fit_critical_isotherm(k, g, xv, &iso) == EV_OK) {
+                        any = 1;
+                        ev_atable_num(mf, "isotherm_S0", pts[a].S0);
+                        ev_atable_int(mf, "isotherm_n", (int64_t)k);
+                        ev_atable_num(mf, "isotherm_c", iso.c);
+                        ev_atable_num(mf, "isotherm_c_err", iso.c_err);
+                        ev_atable_num(mf, "isotherm_delta", iso.delta);
+                        ev_atable_num(mf, "isotherm_delta_err", iso.delta_err);
+                        ev_atable_num(mf, "isotherm_theory_c", ev_theory_isotherm_coefficient());
+                        ev_atable_num(mf, "isotherm_theory_delta", 3.0);
+                    }
+                } else {
+                    ev_fit_chi ch;
+                    if (ev_fit_susceptibility(k, g, xv, Tg, &ch) == EV_OK) {
+                        any = 1;
+                        row[3] = ch.chi;
+                        row[4] = ch.chi_err;
+                        row[5] = ch.chi_pos;
+                        row[6] = ch.chi_neg;
+                        row[7] = ch.amplitude;
+                        row[8] = ev_theory_chi(Tg);
+                        if (Tg < 0) {
+                            amp_m += ch.amplitude;
+                            n_m++;
+                        } else {
+                            amp_p += ch.amplitude;
+                            n_p++;
+                        }
+                    }
+                }
+                ng++;
+            }
+            a = b;
+        }
+        if (ng) {
+            double *tc[9];
+            for (int j = 0; j < 9; j++) {
+                tc[j] = malloc((size_t)ng * sizeof(double));
+                if (!tc[j]) {
+                    for (int l = 0; l < j; l++) free(tc[l]);
+                    free(g);
+                    free(cs);
+                    st = ev_error_set(EV_ENOMEM, "out of memory");
+                    goto done;
+                }
+                for (int r = 0; r < ng; r++) tc[j][r] = cs[(size_t)r * 9 + j];
+            }
+            const char *cn[] = {"S0", "T", "n", "chi", "chi_err", "chi_gamma_pos", "chi_gamma_neg", "chi_T",
+                                "theory_chi"};
+            st = ev_atable_table(mf, "susceptibility", 9, cn, (size_t)ng, (const double *const *)tc);
+            for (int j = 0; j < 9; j++) free(tc[j]);
+        }
+        if (n_m) ev_atable_num(mf, "chi_minus_amplitude", amp_m / n_m);
+        if (n_p) ev_atable_num(mf, "chi_plus_amplitude", amp_p / n_p);
+        if (n_m && n_p) {
+            ev_atable_num(mf, "chi_ratio", (amp_m / n_m) / (amp_p / n_p));
+            ev_atable_num(mf, "chi_ratio_theory", 2.0);
+        }
+        if (n_m || n_p) {
+            ev_atable_num(mf, "chi_minus_amplitude_theory", -pow(3.0, 0.25) / (4 * sqrt(2.0)));
+            ev_atable_num(mf, "chi_plus_amplitude_theory", -pow(3.0, 0.25) / (8 * sqrt(2.0)));
+        }
+        free(g);
+        free(cs);
+    }
+done:
+    free(buf);
+    free(pts);
+    *stp = st;
+    return any;
+}
+
+/* ---- output ---- */
+
+static int make_dir(const char *dir)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return ev_error_set(EV_EIO, "cannot create folder %s: %s", dir, strerror(errno));
+    struct stat sb;
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) return ev_error_set(EV_EIO, "%s is not a folder", dir);
+    return EV_OK;
+}
+
+static int write_h5(const options *o, ev_atable_section **secs, int nf, ev_atable_section *tab,
+                    ev_atable_section *mf, int argc, char **argv)
+{
+    ev_h5out *out;
+    int st = ev_h5out_open(o->out, &out);
+    if (st) return st;
+    hid_t f = out->file;
+    st = ev_h5_write_provenance(f, ANALYSIS_SCHEMA, ANALYSIS_SCHEMA_VERSION, PROG " " EV_VERSION, argc, argv);
+    if (!st) st = ev_h5_attr_write_double(f, "threshold", o->threshold);
+    if (!st) st = ev_h5_attr_write_int(f, "bins", o->bins);
+    if (!st) st = ev_h5_attr_write_int(f, "step", o->step);
+    if (!st) st = ev_h5_attr_write_double(f, "xi", o->xi_pick);
+    if (!st) st = ev_h5_attr_write_double(f, "q_star", o->q_star);
+    if (!st) st = ev_h5_attr_write_double(f, "sk_spacing", o->sk_spacing);
+    if (!st) st = ev_h5_attr_write_int(f, "n_files", nf);
+    if (!st) {
+        hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+        H5Pset_obj_track_times(gcpl, 0);
+        hid_t g = H5Gcreate2(f, "files", H5P_DEFAULT, gcpl, H5P_DEFAULT);
+        H5Pclose(gcpl);
+        if (g < 0) st = ev_error_set(EV_EIO, "cannot create group /files");
+        for (int i = 0; i < nf && !st; i++) {
+            char name[32];
+            snprintf(name, sizeof name, "%03d", i);
+            st = ev_atable_write_h5(g, name, secs[i]);
+        }
+        if (g >= 0) H5Gclose(g);
+    }
+    if (!st) st = ev_atable_write_h5(f, "table", tab);
+    if (!st && mf) st = ev_atable_write_h5(f, "mean_field", mf);
+    if (st) {
+        ev_h5out_abort(out);
+        return st;
+    }
+    return ev_h5out_commit(out);
+}
+
+int main(int argc, char **argv)
+{
+    gsl_set_error_handler_off();
+    ev_h5_init();
+    options o = {NULL, NULL, 0, 0, 0, EV_SWEEP_ANALYSIS_THRESHOLD, 50, -1, NAN, NAN, 0.1};
+    const char **files = malloc((size_t)argc * sizeof *files);
+    int nf = 0, nstdin = 0;
+    if (!files) return EV_EXIT_INPUT;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+#define NEXT() (i + 1 < argc ? argv[++i] : (ev_usage_error(PROG, "%s needs a value", a), (char *)NULL))
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage();
+            return EV_EXIT_OK;
+        } else if (strcmp(a, "--version") == 0) {
+            printf(PROG " " EV_VERSION "\n");
+            return EV_EXIT_OK;
+        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            o.out = NEXT();
+        } else if (strcmp(a, "--tsv") == 0) {
+            o.tsv = NEXT();
+        } else if (strcmp(a, "--json") == 0) {
+            o.json = 1;
+        } else if (strcmp(a, "--table") == 0) {
+            o.table = 1;
+        } else if (strcmp(a, "--threshold") == 0) {
+            o.threshold = ev_opt_positive(PROG, a, NEXT());
+        } else if (strcmp(a, "--bins") == 0) {
+            o.bins = ev_opt_long(PROG, a, NEXT(), 1, 1000000);
+        } else if (strcmp(a, "--step") == 0) {
+            o.step = ev_opt_long(PROG, a, NEXT(), 0, 1L << 30);
+        } else if (strcmp(a, "--xi") == 0) {
+            o.xi_pick = ev_opt_positive(PROG, a, NEXT());
+        } else if (strcmp(a, "--q-star") == 0) {
+            o.q_star = ev_opt_positive(PROG, a, NEXT());
+        } else if (strcmp(a, "--sk-spacing") == 0) {
+            o.sk_spacing = ev_opt_positive(PROG, a, NEXT());
+            if (o.sk_spacing > 0.5) ev_usage_error(PROG, "--sk-spacing must be at most 0.5, got '%s'", argv[i]);
+        } else if (strcmp(a, "--quiet") == 0) {
+            o.quiet = 1;
+        } else if (strcmp(a, "--progress") == 0) {
+            /* nothing slow enough to show */
+        } else if (strcmp(a, "-") == 0) {
+            if (nstdin++) ev_usage_error(PROG, "standard input ('-') can be read only once");
+            files[nf++] = a;
+        } else if (a[0] == '-') {
+            ev_usage_error(PROG, "unknown option '%s'", a);
+        } else {
+            files[nf++] = a;
+        }
+#undef NEXT
+    }
+    if (nf == 0) ev_usage_error(PROG, "no input file");
+    if (nf > MAX_FILES) ev_usage_error(PROG, "at most %d files", MAX_FILES);
+    if (o.step >= 0 && !isnan(o.xi_pick)) ev_usage_error(PROG, "--step and --xi exclude each other");
+
+    ev_atable_section **secs = calloc((size_t)nf, sizeof *secs);
+    ev_sweep_analysis_data **data = calloc((size_t)nf, sizeof *data);
+    ev_atable_section *tab = ev_atable_alloc("table"), *mf = ev_atable_alloc("mean_field");
+    int st = (!secs || !data || !tab || !mf) ? ev_error_set(EV_ENOMEM, "out of memory") : EV_OK;
+    for (int i = 0; i < nf && !st; i++) {
+        st = analyze_file(files[i], &o, &secs[i], &data[i]);
+    }
+    int have_mf = 0;
+    if (!st) st = build_table(secs, nf, tab);
+    if (!st) have_mf = mean_field(secs, data, nf, &o, mf, &st);
+    if (st) {
+        ev_report_error(PROG);
+        goto fail;
+    }
+
+    FILE *txt = (o.out && strcmp(o.out, "-") == 0) ? stderr : stdout;
+    if (o.out && (st = write_h5(&o, secs, nf, tab, have_mf ? mf : NULL, argc, argv))) {
+        ev_report_error(PROG);
+        goto fail;
+    }
+    if (o.tsv) {
+        st = make_dir(o.tsv);
+        for (int i = 0; i < nf && !st; i++) {
+            char prefix[32];
+            snprintf(prefix, sizeof prefix, "file%03d_", i);
+            st = ev_atable_write_tsv(o.tsv, prefix, secs[i]);
+        }
+        if (!st) {
+            char path[4096];
+            snprintf(path, sizeof path, "%s/table.tsv", o.tsv);
+            FILE *f = fopen(path, "w");
+            if (!f) st = ev_error_set(EV_EIO, "cannot write %s: %s", path, strerror(errno));
+            else {
+                print_table_tsv(f, secs, nf);
+                if (fclose(f) != 0) st = ev_error_set(EV_EIO, "cannot write %s", path);
+            }
+        }
+        if (!st && have_mf) st = ev_atable_write_tsv(o.tsv, "mean_field_", mf);
+        if (st) {
+            ev_report_error(PROG);
+            goto fail;
+        }
+    }
+    if (o.table) {
+        print_table_tsv(txt, secs, nf);
+    } else if (o.json) {
+        fputs("{\n  \"files\": [\n    ", txt);
+        for (int i = 0; i < nf; i++) {
+            if (i) fputs(",\n    ", txt);
+            ev_atable_write_json(txt, secs[i], "    ");
+        }
+        fputs("\n  ]", txt);
+        if (have_mf) {
+            fputs(",\n  \"mean_field\": ", txt);
+            ev_atable_write_json(txt, mf, "  ");
+        }
+        fputs("\n}\n", txt);
+    } else {
+        for (int i = 0; i < nf; i++) {
+            if (i) fputc('\n', txt);
+            ev_atable_write_text(txt, secs[i]);
+        }
+        if (have_mf) {
+            fputs("\n[mean_field]\n", txt);
+            ev_atable_write_text(txt, mf);
+        }
+    }
+    fflush(txt);
+fail:
+    for (int i = 0; i < nf; i++) {
+        if (secs) ev_atable_free(secs[i]);
+        if (data) ev_sweep_analysis_data_free(data[i]);
+    }
+    free(secs);
+    free(data);
+    free(files);
+    ev_atable_free(tab);
+    ev_atable_free(mf);
+    return st ? EV_EXIT_INPUT : EV_EXIT_OK;
+}
