@@ -69,8 +69,8 @@ typedef struct ev_sweep_analysis_result {
      * of the p0 range. q_star = that p0, q_star_lower = p0 of the converged
      * step just below (NAN if none: q* not bracketed), q_star_err =
      * q_star - q_star_lower; q_star_extrap = zero of the straight line
-     * through dev_max of the two steps below (NAN if not inside the
-     * bracket). n_isolated: all_match steps below the run (noise warning). */
+     * through dev_max of the two steps below (NAN unless it lies between
+     * q_star_lower and one bracket width above q_star). n_isolated: all_match steps below the run (noise warning). */
     double q_star, q_star_lower, q_star_err, q_star_extrap;
     int q_star_row, n_isolated;
     double q_star_thr_lo, q_star_thr_hi; /* q* with threshold /10 and *10 */

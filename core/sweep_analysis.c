@@ -140,14 +140,14 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
     d->n = (int)dims[0];
     int n = d->n;
     d->nc = -1;
-    if ((st = read_vec(f, "sweep/xi", n, 1, &d->xi)) || (st = read_vec(f, "sweep/p0", n, 1, &d->p0)) ||
-        (st = read_vec(f, "sweep/energy", n, 1, &d->energy)) || (st = read_vec(f, "sweep/mean_p", n, 1, &d->mean_p)) ||
-        (st = read_flags(f, "sweep/converged", n, 1, &d->converged)) ||
-        (st = read_matrix(f, "sweep/cell_p", n, &d->nc, 1, &d->cell_p)) ||
-        (st = read_matrix(f, "sweep/cell_area", n, &d->nc, 0, &d->cell_area)) ||
-        (st = read_vec(f, "sweep/height", n, 0, &d->height)) ||
-        (st = read_vec(f, "sweep/max_force", n, 0, &d->max_force)) || (st = read_vec(f, "sweep/w", n, 0, &d->w)) ||
-        (st = read_flags(f, "sweep/refined", n, 0, &d->refined)))
+    if ((st = read_vec(f, "/sweep/xi", n, 1, &d->xi)) || (st = read_vec(f, "/sweep/p0", n, 1, &d->p0)) ||
+        (st = read_vec(f, "/sweep/energy", n, 1, &d->energy)) || (st = read_vec(f, "/sweep/mean_p", n, 1, &d->mean_p)) ||
+        (st = read_flags(f, "/sweep/converged", n, 1, &d->converged)) ||
+        (st = read_matrix(f, "/sweep/cell_p", n, &d->nc, 1, &d->cell_p)) ||
+        (st = read_matrix(f, "/sweep/cell_area", n, &d->nc, 0, &d->cell_area)) ||
+        (st = read_vec(f, "/sweep/height", n, 0, &d->height)) ||
+        (st = read_vec(f, "/sweep/max_force", n, 0, &d->max_force)) || (st = read_vec(f, "/sweep/w", n, 0, &d->w)) ||
+        (st = read_flags(f, "/sweep/refined", n, 0, &d->refined)))
         goto fail;
     for (int i = 0; i < n; i++) {
         if (!isfinite(d->control[i]) || !isfinite(d->p0[i])) {
@@ -250,13 +250,16 @@ static int sorted_rows(const ev_sweep_analysis_data *d, const double *key, int *
 }
 
 /* Zero of the line through (x1, y1), (x2, y2) (x1 nearer the crossing);
- * accepted only between x_out and x_in (with 1e-9 slack), else NAN. */
+ * accepted from x_out to one bracket width beyond x_in (steps within the
+ * threshold of p0 count as matching, so the true crossing may lie a little
+ * past the first matching step), else NAN. */
 static double extrap_zero(double x1, double y1, double x2, double y2, double x_out, double x_in)
 {
     if (!(y1 != y2) || !isfinite(x1) || !isfinite(x2)) return NAN;
     double z = x1 - y1 * (x1 - x2) / (y1 - y2);
-    double lo = fmin(x_out, x_in), hi = fmax(x_out, x_in), slack = 1e-9 * (hi - lo);
-    return (z >= lo - slack && z <= hi + slack) ? z : NAN;
+    double w = x_in - x_out; /* signed: the crossing lies from x_out towards x_in */
+    double t = (z - x_out) / w;
+    return (t >= -1e-9 && t <= 2.0 + 1e-9) ? z : NAN;
 }
 
 void ev_sweep_analysis_q_star(const ev_sweep_analysis_data *d, double thr, double *q_star, double *q_star_lower,
