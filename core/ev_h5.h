@@ -25,12 +25,12 @@ void ev_h5_init(void);
 int ev_h5_open_read(const char *path, hid_t *file);
 
 /* Output file written atomically: to path's folder under a temporary name and
- * renamed into place by ev_h5out_commit; "-" builds the file in memory and
- * commit writes its image to standard output. */
+ * renamed into place by ev_h5out_commit; "-" builds the file under a temporary
+ * name in $TMPDIR (default /tmp) and commit copies it to standard output. */
 typedef struct ev_h5out {
     hid_t file;   /* open file id to write into */
     char *target; /* final path, or NULL for stdout */
-    char *tmp;    /* temporary path, or NULL for stdout */
+    char *tmp;    /* temporary path being written */
 } ev_h5out;
 
 int ev_h5out_open(const char *path, ev_h5out **out);

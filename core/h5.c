@@ -102,8 +102,34 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
      * so that damaged files are refused instead of misread. */
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
     if (strcmp(path, "-") == 0) {
-        if (H5Pset_fapl_core(fapl, 1 << 20, 0) < 0) goto fail_h5;
-        out->file = H5Fcreate("epivae-stdout.h5", H5F_ACC_TRUNC, fcpl, fapl);
+        /* Standard output: build the file under a temporary name in TMPDIR,
+         * copied to stdout and removed on commit. (An in-memory image taken
+         * with H5Fget_file_image from a 1.10-format file still open for
+         * writing carries an inconsistent superblock.) */
+        const char *dir = getenv("TMPDIR");
+        if (!dir || !*dir) dir = "/tmp";
+        size_t len = strlen(dir) + 32;
+        out->tmp = malloc(len);
+        if (!out->tmp) {
+            H5Pclose(fcpl);
+            H5Pclose(fapl);
+            ev_h5out_abort(out);
+            return ev_error_set(EV_ENOMEM, "out of memory");
+        }
+        snprintf(out->tmp, len, "%s/epivae-stdout.XXXXXX", dir);
+        int fd = mkstemp(out->tmp);
+        if (fd < 0) {
+            int e = errno;
+            free(out->tmp);
+            out->tmp = NULL;
+            H5Pclose(fcpl);
+            H5Pclose(fapl);
+            ev_h5out_abort(out);
+            return ev_error_set(EV_EIO, "cannot create a temporary file in %s for standard output: %s", dir, strerror(e));
+        }
+        close(fd);
+        if (strlen(out->tmp) < sizeof ev_pending_tmp) strcpy(ev_pending_tmp, out->tmp);
+        out->file = H5Fcreate(out->tmp, H5F_ACC_TRUNC, fcpl, fapl);
         if (out->file < 0) goto fail_h5;
     } else {
         out->target = strdup(path);
@@ -163,15 +189,18 @@ int ev_h5out_commit(ev_h5out *out)
 {
     int st = EV_OK;
     if (!out->target) {
-        if (H5Fflush(out->file, H5F_SCOPE_GLOBAL) < 0) st = ev_error_set(EV_EIO, "cannot finish the HDF5 image");
-        ssize_t size = st ? -1 : H5Fget_file_image(out->file, NULL, 0);
-        unsigned char *buf = size > 0 ? malloc((size_t)size) : NULL;
-        if (!st && (!buf || H5Fget_file_image(out->file, buf, (size_t)size) != size))
-            st = ev_error_set(EV_EIO, "cannot take the HDF5 file image");
-        H5Fclose(out->file);
-        if (!st && (fwrite(buf, 1, (size_t)size, stdout) != (size_t)size || fflush(stdout) != 0))
-            st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
-        free(buf);
+        if (H5Fclose(out->file) < 0) st = ev_error_set(EV_EIO, "cannot finish the output file (disk full?)");
+        out->file = H5I_INVALID_HID;
+        FILE *f = st ? NULL : fopen(out->tmp, "rb");
+        if (!st && !f) st = ev_error_set(EV_EIO, "cannot reopen the temporary output: %s", strerror(errno));
+        char buf[1 << 16];
+        size_t n;
+        while (f && !st && (n = fread(buf, 1, sizeof buf, f)) > 0)
+            if (fwrite(buf, 1, n, stdout) != n) st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
+        if (f && ferror(f) && !st) st = ev_error_set(EV_EIO, "cannot read the temporary output");
+        if (f) fclose(f);
+        if (!st && fflush(stdout) != 0) st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
+        unlink(out->tmp);
         out_free(out);
         return st;
     }

@@ -57,7 +57,7 @@ $PY - a.h5 <<'PYEOF' && ok "schema, history, attributes" || bad "content"
 import sys, h5py, numpy as np
 f = h5py.File(sys.argv[1], "r")
 a = f.attrs
-assert a["schema"] == "epivae-tissue" and a["schema_version"] == 1
+assert a["schema"] == b"epivae-tissue" and a["schema_version"] == 1
 for k in ["kA", "P0", "tau", "sigma", "dt", "melt_time", "quench_rate", "relax_time", "t1_threshold",
           "t1_length", "t1_tension", "seed", "nx", "ny", "d", "t1_count", "command", "producer"]:
     assert k in a, k
