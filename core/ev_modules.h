@@ -3,6 +3,10 @@
 #define EV_MODULES_H
 
 /* generator physics */
+#include "ev_ape.h"
+#include "ev_ou.h"
+#include "ev_t1.h"
+#include "ev_integrate.h"
 
 /* relaxer physics */
 #include "ev_prism.h"
@@ -13,5 +17,10 @@
 #include "ev_relax.h"
 
 /* analysis */
+#include "ev_tissue_stats.h"   /* sidedness, shape indices, Lewis, Aboav-Weaire, psi6 */
+#include "ev_structure.h"      /* structure factor S(k) with FFTW */
+#include "ev_atable.h"         /* result tables: text, JSON, HDF5, TSV */
+#include "ev_sweep_analysis.h" /* sweep reader, q_min, q*, windows, energies */
+#include "ev_fit.h"            /* power-law and polynomial fits, mean-field checks */
 
 #endif

@@ -102,14 +102,13 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
      * so that damaged files are refused instead of misread. */
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
     if (strcmp(path, "-") == 0) {
-        /* Standard output: a temporary file in TMPDIR, copied out by commit.
-         * (An in-memory file's H5Fget_file_image clears the superblock's
-         * write-access flag without recomputing the superblock checksum in
-         * HDF5 1.10, so such images are refused with "incorrect metadata
-         * checksum"; a closed file is finalized properly.) */
+        /* Standard output: build the file under a temporary name in TMPDIR,
+         * copied to stdout and removed on commit. (An in-memory image taken
+         * with H5Fget_file_image from a 1.10-format file still open for
+         * writing carries an inconsistent superblock.) */
         const char *dir = getenv("TMPDIR");
         if (!dir || !*dir) dir = "/tmp";
-        size_t len = strlen(dir) + 40;
+        size_t len = strlen(dir) + 32;
         out->tmp = malloc(len);
         if (!out->tmp) {
             H5Pclose(fcpl);
@@ -117,7 +116,7 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
             ev_h5out_abort(out);
             return ev_error_set(EV_ENOMEM, "out of memory");
         }
-        snprintf(out->tmp, len, "%s/epivae-stdout.h5.XXXXXX", dir);
+        snprintf(out->tmp, len, "%s/epivae-stdout.XXXXXX", dir);
         int fd = mkstemp(out->tmp);
         if (fd < 0) {
             int e = errno;
@@ -126,7 +125,7 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
             H5Pclose(fcpl);
             H5Pclose(fapl);
             ev_h5out_abort(out);
-            return ev_error_set(EV_EIO, "cannot create a temporary file in %s: %s", dir, strerror(e));
+            return ev_error_set(EV_EIO, "cannot create a temporary file in %s for standard output: %s", dir, strerror(e));
         }
         close(fd);
         if (strlen(out->tmp) < sizeof ev_pending_tmp) strcpy(ev_pending_tmp, out->tmp);
@@ -190,16 +189,15 @@ int ev_h5out_commit(ev_h5out *out)
 {
     int st = EV_OK;
     if (!out->target) {
-        if (H5Fclose(out->file) < 0) st = ev_error_set(EV_EIO, "cannot finish the HDF5 file for standard output");
+        if (H5Fclose(out->file) < 0) st = ev_error_set(EV_EIO, "cannot finish the output file (disk full?)");
         out->file = H5I_INVALID_HID;
         FILE *f = st ? NULL : fopen(out->tmp, "rb");
-        if (!st && !f) st = ev_error_set(EV_EIO, "cannot reopen %s: %s", out->tmp, strerror(errno));
-        unsigned char buf[1 << 16];
-        size_t got;
-        while (!st && (got = fread(buf, 1, sizeof buf, f)) > 0)
-            if (fwrite(buf, 1, got, stdout) != got)
-                st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
-        if (!st && f && ferror(f)) st = ev_error_set(EV_EIO, "cannot read %s back", out->tmp);
+        if (!st && !f) st = ev_error_set(EV_EIO, "cannot reopen the temporary output: %s", strerror(errno));
+        char buf[1 << 16];
+        size_t n;
+        while (f && !st && (n = fread(buf, 1, sizeof buf, f)) > 0)
+            if (fwrite(buf, 1, n, stdout) != n) st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
+        if (f && ferror(f) && !st) st = ev_error_set(EV_EIO, "cannot read the temporary output");
         if (f) fclose(f);
         if (!st && fflush(stdout) != 0) st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
         unlink(out->tmp);
