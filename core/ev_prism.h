@@ -60,4 +60,27 @@ void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int w
 int ev_prism_unwrap(const ev_tissue *t, int c, const double *pos, const double *basal, double *a, double *b,
                     double origin[2]);
 
+/* Edge-based workspace for the closed-form energies (symmetric prisms, the
+ * projected model): every edge vector and length is computed once per
+ * evaluation instead of once per cell side. Needs t's derived edges. */
+typedef struct ev_prism_ws {
+    int ne, nc;
+    double *edge; /* [ne][4]: minimum-image dx, dy of tail -> head, length l, 1/l */
+    double *cP;   /* [nc] per-cell coefficient of the perimeter gradient (caller fills) */
+} ev_prism_ws;
+
+ev_prism_ws *ev_prism_ws_alloc(const ev_tissue *t); /* NULL on failure (message set) */
+void ev_prism_ws_free(ev_prism_ws *ws);              /* NULL is a no-op */
+
+/* Fill ws->edge from positions pos[nv][2]. */
+void ev_prism_edges(const ev_tissue *t, const double *pos, ev_prism_ws *ws);
+
+/* Cell c unwrapped from the edge vectors into cell-local xy[n][2] (xy[0] = 0);
+ * *P receives its perimeter. Returns n. */
+int ev_prism_cell_from_edges(const ev_tissue *t, int c, const ev_prism_ws *ws, double *xy, double *P);
+
+/* g[v] += sum over edges of (cP[left] + cP[right]) dl_e/dr_v: the perimeter
+ * part of a gradient whose per-cell perimeter coefficients are ws->cP. */
+void ev_prism_scatter_perimeter(const ev_tissue *t, const ev_prism_ws *ws, double *g);
+
 #endif

@@ -21,6 +21,12 @@ typedef struct ev_projected_params {
  * overwritten) receives dw/dpos. */
 double ev_projected_energy(const ev_projected_params *p, const ev_tissue *t, const double *pos, double *g_pos);
 
+/* The same over an edge workspace (ev_prism_ws_alloc(t)); ws NULL = the
+ * per-cell path above. */
+struct ev_prism_ws;
+double ev_projected_energy_ws(const ev_projected_params *p, const ev_tissue *t, const double *pos, double *g_pos,
+                              struct ev_prism_ws *ws);
+
 /* The 3D-equivalent energy W = (w + N w0(xi, S0, gamma)) / xi^(2/3). */
 double ev_projected_W(double w, int ncells, double xi, double S0, double gamma);
 

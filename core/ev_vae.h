@@ -42,6 +42,13 @@ typedef struct ev_vae_params {
 double ev_vae_energy(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
                      double *g_pos, double *g_basal, double *g_h, double *virial);
 
+/* The same with an edge workspace (ev_prism_ws_alloc(t)): the symmetric
+ * closed-form path then computes each edge once (about twice as fast); ws
+ * NULL, or the SM I geometry, take the per-cell path of ev_vae_energy. */
+struct ev_prism_ws;
+double ev_vae_energy_ws(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
+                        double *g_pos, double *g_basal, double *g_h, double *virial, struct ev_prism_ws *ws);
+
 /* Per-cell geometry [nc] (each array optional): apical and basal shoelace
  * area and perimeter, volume, total surface and lateral area, computed with
  * the same geometry as ev_vae_energy. basal NULL = symmetric. */

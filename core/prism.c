@@ -1,7 +1,10 @@
 /* ev_prism — see ev_prism.h. */
 #include "ev_prism.h"
 
+#include "ev_error.h"
+
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static inline void cross(const double u[3], const double w[3], double o[3])
@@ -180,4 +183,83 @@ int ev_prism_unwrap(const ev_tissue *t, int c, const double *pos, const double *
         }
     }
     return n;
+}
+
+ev_prism_ws *ev_prism_ws_alloc(const ev_tissue *t)
+{
+    if (!t->edge_v) {
+        ev_error_set(EV_EINVAL, "edge workspace needs the tissue's edges");
+        return NULL;
+    }
+    ev_prism_ws *ws = calloc(1, sizeof *ws);
+    if (!ws) goto fail;
+    ws->ne = t->ne;
+    ws->nc = t->nc;
+    ws->edge = calloc((size_t)t->ne * 4 + 1, sizeof *ws->edge);
+    ws->cP = calloc((size_t)t->nc + 1, sizeof *ws->cP);
+    if (!ws->edge || !ws->cP) goto fail;
+    return ws;
+fail:
+    ev_prism_ws_free(ws);
+    ev_error_set(EV_ENOMEM, "out of memory");
+    return NULL;
+}
+
+void ev_prism_ws_free(ev_prism_ws *ws)
+{
+    if (!ws) return;
+    free(ws->edge);
+    free(ws->cP);
+    free(ws);
+}
+
+void ev_prism_edges(const ev_tissue *t, const double *pos, ev_prism_ws *ws)
+{
+    const double Lx = t->box[0], Ly = t->box[1];
+    for (int e = 0; e < t->ne; e++) {
+        const double *pa = pos + 2 * t->edge_v[2 * e], *pb = pos + 2 * t->edge_v[2 * e + 1];
+        double dx = min_image1(pb[0] - pa[0], Lx), dy = min_image1(pb[1] - pa[1], Ly);
+        double l = sqrt(dx * dx + dy * dy);
+        double *E = ws->edge + 4 * (size_t)e;
+        E[0] = dx;
+        E[1] = dy;
+        E[2] = l;
+        E[3] = l > 0.0 ? 1.0 / l : 0.0;
+    }
+}
+
+int ev_prism_cell_from_edges(const ev_tissue *t, int c, const ev_prism_ws *ws, double *xy, double *P)
+{
+    const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES, *ce = t->cell_e + (size_t)c * EV_MAX_SIDES;
+    const int n = t->cell_n[c];
+    double per = 0.0, x = 0.0, y = 0.0;
+    for (int j = 0; j < n; j++) {
+        xy[2 * j] = x;
+        xy[2 * j + 1] = y;
+        const double *E = ws->edge + 4 * (size_t)ce[j];
+        if (t->edge_v[2 * ce[j]] == cv[j]) {
+            x += E[0];
+            y += E[1];
+        } else {
+            x -= E[0];
+            y -= E[1];
+        }
+        per += E[2];
+    }
+    *P = per;
+    return n;
+}
+
+void ev_prism_scatter_perimeter(const ev_tissue *t, const ev_prism_ws *ws, double *g)
+{
+    for (int e = 0; e < t->ne; e++) {
+        const double *E = ws->edge + 4 * (size_t)e;
+        double s = (ws->cP[t->edge_c[2 * e]] + ws->cP[t->edge_c[2 * e + 1]]) * E[3];
+        double fx = s * E[0], fy = s * E[1];
+        int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
+        g[2 * b] += fx;
+        g[2 * b + 1] += fy;
+        g[2 * a] -= fx;
+        g[2 * a + 1] -= fy;
+    }
 }

@@ -2,6 +2,7 @@
 #include "ev_relax.h"
 
 #include "ev_error.h"
+#include "ev_prism.h"
 #include "ev_projected.h"
 #include "ev_theory.h"
 
@@ -23,6 +24,7 @@ struct ev_relax {
     double ref_box[2];   /* free box: box at lambda = 1 */
     double *cA, *cP, *cAb, *cPb, *cV;        /* [nc] scratch for observables */
     gsl_rng *rng;        /* perturbation stream */
+    ev_prism_ws *ws;     /* edge workspace of the closed-form energies */
     int nrelax;          /* relaxations done (perturb_once) */
 };
 
@@ -94,6 +96,8 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     }
     r->min = ev_minimize_alloc(p->method, r->ndof, r->npair);
     if (!r->min) goto fail;
+    r->ws = ev_prism_ws_alloc(r->t);
+    if (!r->ws) goto fail;
     r->rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!r->rng) {
         ev_error_set(EV_ENOMEM, "out of memory");
@@ -122,6 +126,7 @@ void ev_relax_free(ev_relax *r)
     free(r->cPb);
     free(r->cV);
     if (r->rng) gsl_rng_free(r->rng);
+    ev_prism_ws_free(r->ws);
     free(r);
 }
 
@@ -212,7 +217,7 @@ static int fdf_projected(const double *x, double *f, double *g, void *params)
 {
     ev_relax *r = params;
     ev_projected_params pp = {r->p.kA, r->p0};
-    *f = ev_projected_energy(&pp, r->t, x, g);
+    *f = ev_projected_energy_ws(&pp, r->t, x, g, r->ws);
     return EV_OK;
 }
 
@@ -238,7 +243,7 @@ static int fdf_vae(const double *x, double *f, double *g, void *params)
     double h = x[r->ih] / r->sq;
     if (!(h > 0)) return ev_error_set(EV_ENOCONV, "the height became non-positive (%g) during minimization", h);
     double gh = 0.0, vir = 0.0;
-    *f = ev_vae_energy(&r->p.vae, t, pos, basal, h, g, asym ? g + r->ib : NULL, &gh, fb ? &vir : NULL);
+    *f = ev_vae_energy_ws(&r->p.vae, t, pos, basal, h, g, asym ? g + r->ib : NULL, &gh, fb ? &vir : NULL, r->ws);
     if (fb)
         for (size_t i = 0; i < r->ih; i++) g[i] *= lambda;
     g[r->ih] = gh / r->sq;

@@ -9,6 +9,56 @@
 
 static inline int use_general(const ev_vae_params *p) { return p->asymmetric || p->general; }
 
+/* Closed-form symmetric prisms over the edge workspace. */
+static double energy_edges(const ev_vae_params *p, const ev_tissue *t, const double *pos, double h, double *g_pos,
+                           double *g_h, double *virial, ev_prism_ws *ws)
+{
+    const int grad = g_pos || g_h || virial;
+    if (g_pos) memset(g_pos, 0, (size_t)t->nv * 2 * sizeof *g_pos);
+    ev_prism_edges(t, pos, ws);
+    double W = 0.0, gh = 0.0, vir = 0.0, a[2 * EV_MAX_SIDES];
+    for (int c = 0; c < t->nc; c++) {
+        double P;
+        int n = ev_prism_cell_from_edges(t, c, ws, a, &P);
+        double A = ev_polygon_area(n, a);
+        double V = A * h, S = 2.0 * A + P * h, L = P * h;
+        double dV = V - 1.0, dS = S - p->S0, dP = P - p->L0;
+        W += p->kV * dV * dV + dS * dS - 0.5 * p->gamma * L + (p->kP != 0.0 ? p->kP * dP * dP : 0.0);
+        if (!grad) continue;
+        double cV = 2.0 * p->kV * dV, cS = 2.0 * dS;
+        double cA = cV * h + 2.0 * cS;
+        double cP = cS * h - 0.5 * p->gamma * h + (p->kP != 0.0 ? 2.0 * p->kP * dP : 0.0);
+        gh += cV * A + cS * P - 0.5 * p->gamma * P;
+        vir += cA * 2.0 * A + cP * P;
+        ws->cP[c] = cP;
+        if (g_pos) {
+            const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES;
+            const double hA = 0.5 * cA;
+            for (int j = 0; j < n; j++) {
+                int nx = (j + 1 == n) ? 0 : j + 1, pv = (j == 0) ? n - 1 : j - 1, v = cv[j];
+                g_pos[2 * v] += hA * (a[2 * nx + 1] - a[2 * pv + 1]);
+                g_pos[2 * v + 1] += hA * (a[2 * pv] - a[2 * nx]);
+            }
+        }
+    }
+    if (g_pos) ev_prism_scatter_perimeter(t, ws, g_pos);
+    if (p->kh != 0.0) {
+        double dh = h - p->h0;
+        W += t->nc * p->kh * dh * dh;
+        gh += 2.0 * t->nc * p->kh * dh;
+    }
+    if (g_h) *g_h = gh;
+    if (virial) *virial = vir;
+    return W;
+}
+
+double ev_vae_energy_ws(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
+                        double *g_pos, double *g_basal, double *g_h, double *virial, ev_prism_ws *ws)
+{
+    if (ws && !use_general(p)) return energy_edges(p, t, pos, h, g_pos, g_h, virial, ws);
+    return ev_vae_energy(p, t, pos, basal, h, g_pos, g_basal, g_h, virial);
+}
+
 double ev_vae_energy(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
                      double *g_pos, double *g_basal, double *g_h, double *virial)
 {

@@ -158,6 +158,52 @@ static void check_projected(ev_tissue *t)
     free(pos);
 }
 
+/* The edge-workspace paths equal the per-cell paths (whose gradients are
+ * checked above) to round-off, and their own gradients pass FD too. */
+static void check_ws(ev_tissue *t)
+{
+    ev_prism_ws *ws = ev_prism_ws_alloc(t);
+    CHECK(ws != NULL, "workspace: %s", ev_error_message());
+    int nv2 = 2 * t->nv;
+    double *g0 = malloc(nv2 * sizeof *g0), *g1 = malloc(nv2 * sizeof *g1);
+    ev_vae_params p = {.S0 = 5.8, .gamma = 0.7, .kV = 100, .kh = 3, .h0 = 0.9, .kP = 1.5, .L0 = 3.9};
+    double gh0, gh1, v0, v1;
+    double W0 = ev_vae_energy(&p, t, t->pos, NULL, 1.1, g0, NULL, &gh0, &v0);
+    double W1 = ev_vae_energy_ws(&p, t, t->pos, NULL, 1.1, g1, NULL, &gh1, &v1, ws);
+    double dg = 0, gm = 0;
+    for (int i = 0; i < nv2; i++) {
+        dg = fmax(dg, fabs(g1[i] - g0[i]));
+        gm = fmax(gm, fabs(g0[i]));
+    }
+    CHECK(fabs(W1 - W0) <= 1e-13 * fabs(W0), "edge path W %.15g vs cell path %.15g", W1, W0);
+    CHECK(dg <= 1e-12 * gm, "edge path gradient differs by %.3g", dg);
+    CHECK(fabs(gh1 - gh0) <= 1e-12 * fabs(gh0) && fabs(v1 - v0) <= 1e-12 * fabs(v0), "edge path dW/dh or virial");
+    ev_projected_params pp = {.kA = 100.0, .p0 = 3.9};
+    double w0 = ev_projected_energy(&pp, t, t->pos, g0), w1 = ev_projected_energy_ws(&pp, t, t->pos, g1, ws);
+    dg = gm = 0;
+    for (int i = 0; i < nv2; i++) {
+        dg = fmax(dg, fabs(g1[i] - g0[i]));
+        gm = fmax(gm, fabs(g0[i]));
+    }
+    CHECK(fabs(w1 - w0) <= 1e-13 * fabs(w0), "projected edge path w %.15g vs %.15g", w1, w0);
+    CHECK(dg <= 1e-12 * gm, "projected edge path gradient differs by %.3g", dg);
+    /* FD of the edge path directly */
+    const double eps = 1e-6;
+    ev_vae_energy_ws(&p, t, t->pos, NULL, 1.1, g1, NULL, NULL, NULL, ws);
+    for (int i = 0; i < nv2; i++) {
+        double s = t->pos[i];
+        t->pos[i] = s + eps;
+        double wp = ev_vae_energy_ws(&p, t, t->pos, NULL, 1.1, NULL, NULL, NULL, NULL, ws);
+        t->pos[i] = s - eps;
+        double wm = ev_vae_energy_ws(&p, t, t->pos, NULL, 1.1, NULL, NULL, NULL, NULL, ws);
+        t->pos[i] = s;
+        record((wp - wm) / (2 * eps), g1[i], "d/d apical", "symmetric/edge-workspace", "W");
+    }
+    ev_prism_ws_free(ws);
+    free(g0);
+    free(g1);
+}
+
 int main(void)
 {
     /* symmetric: disordered apical = basal */
@@ -166,6 +212,7 @@ int main(void)
     check_terms(t, 0, 0, "symmetric/closed-form");
     check_terms(t, 0, 1, "symmetric/SM-I");
     check_projected(t);
+    check_ws(t);
     ev_tissue_free(t);
     /* asymmetric: random apical/basal offsets */
     t = rx_disordered(6, 4, 0.08, 0.06, 0.47, 0.71, 12);
