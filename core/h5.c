@@ -8,12 +8,25 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+/* Set when closing an output file failed (e.g. disk full): HDF5 1.10 then
+ * keeps a half-closed file that crashes its own library shutdown, so the
+ * shutdown is skipped (the process is exiting anyway). */
+static int ev_h5_close_failed;
+
+static void ev_h5_shutdown(void)
+{
+    if (!ev_h5_close_failed) H5close();
+}
 
 void ev_h5_init(void)
 {
     static int done;
     if (done) return;
+    /* Our own exit handler instead of HDF5's, see ev_h5_close_failed. */
+    if (H5dont_atexit() >= 0) atexit(ev_h5_shutdown);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     done = 1;
 }
@@ -189,7 +202,10 @@ int ev_h5out_commit(ev_h5out *out)
 {
     int st = EV_OK;
     if (!out->target) {
-        if (H5Fclose(out->file) < 0) st = ev_error_set(EV_EIO, "cannot finish the output file (disk full?)");
+        if (H5Fclose(out->file) < 0) {
+            ev_h5_close_failed = 1;
+            st = ev_error_set(EV_EIO, "cannot finish the output file for standard output (disk full?)");
+        }
         out->file = H5I_INVALID_HID;
         FILE *f = st ? NULL : fopen(out->tmp, "rb");
         if (!st && !f) st = ev_error_set(EV_EIO, "cannot reopen the temporary output: %s", strerror(errno));
@@ -204,8 +220,17 @@ int ev_h5out_commit(ev_h5out *out)
         out_free(out);
         return st;
     }
-    if (H5Fclose(out->file) < 0) st = ev_error_set(EV_EIO, "cannot finish writing '%s' (disk full?)", out->target);
+    if (H5Fclose(out->file) < 0) {
+        ev_h5_close_failed = 1;
+        st = ev_error_set(EV_EIO, "cannot finish writing '%s' (disk full?)", out->target);
+    }
     out->file = H5I_INVALID_HID;
+    if (!st) {
+        /* mkstemp made the file 0600; give the output the usual 0666 & ~umask. */
+        mode_t mask = umask(0);
+        umask(mask);
+        chmod(out->tmp, 0666 & ~mask);
+    }
     if (!st && rename(out->tmp, out->target) != 0)
         st = ev_error_set(EV_EIO, "cannot move output into place as '%s': %s", out->target, strerror(errno));
     if (st) unlink(out->tmp);
@@ -216,7 +241,7 @@ int ev_h5out_commit(ev_h5out *out)
 void ev_h5out_abort(ev_h5out *out)
 {
     if (!out) return;
-    if (out->file >= 0) H5Fclose(out->file);
+    if (out->file >= 0 && H5Fclose(out->file) < 0) ev_h5_close_failed = 1;
     if (out->tmp) unlink(out->tmp);
     out_free(out);
 }
