@@ -497,12 +497,13 @@ static int mean_field(ev_atable_section **secs, ev_sweep_analysis_data **data, i
     ev_atable_num(mf, "S0_star", S0s);
 
     /* (1) window amplitudes from xi sweeps at gamma = 0 */
-    double *buf = malloc(8 * ((size_t)nf + 1) * sizeof *buf);
+    double *buf = malloc(10 * ((size_t)nf + 1) * sizeof *buf);
     eq_point *pts = NULL;
     size_t npts = 0, cap = 0;
     if (!buf) return *stp = ev_error_set(EV_ENOMEM, "out of memory"), 0;
     double *S0v = buf, *T = buf + nf + 1, *Xm = buf + 2 * (nf + 1), *Xme = buf + 3 * (nf + 1),
-           *Xp = buf + 4 * (nf + 1), *Xpe = buf + 5 * (nf + 1), *xm = buf + 6 * (nf + 1), *xp = buf + 7 * (nf + 1);
+           *Xp = buf + 4 * (nf + 1), *Xpe = buf + 5 * (nf + 1), *xm = buf + 6 * (nf + 1), *xp = buf + 7 * (nf + 1),
+           *Xh = buf + 8 * (nf + 1), *Xhe = buf + 9 * (nf + 1);
     size_t m = 0;
     for (int i = 0; i < nf; i++) {
         ev_sweep_analysis_data *d = data[i];
@@ -523,6 +524,8 @@ static int mean_field(ev_atable_section **secs, ev_sweep_analysis_data **data, i
         Xp[m] = b - xs;
         Xme[m] = ae;
         Xpe[m] = be;
+        Xh[m] = 0.5 * (b - a);
+        Xhe[m] = 0.5 * hypot(ae, be);
         m++;
     }
     if (m >= 2) {
@@ -530,9 +533,10 @@ static int mean_field(ev_atable_section **secs, ev_sweep_analysis_data **data, i
         int weighted = 1;
         for (size_t i = 0; i < m; i++)
             if (!(Xme[i] > 0 && Xpe[i] > 0)) weighted = 0;
-        ev_fit_result fm, fp;
+        ev_fit_result fm, fp, fh;
         int s1 = ev_fit_power_law(m, T, Xm, weighted ? Xme : NULL, &fm);
         int s2 = ev_fit_power_law(m, T, Xp, weighted ? Xpe : NULL, &fp);
+        int s3 = ev_fit_power_law(m, T, Xh, weighted ? Xhe : NULL, &fh);
         ev_atable_int(mf, "window_n", (int64_t)m);
         ev_atable_int(mf, "window_weighted", weighted);
         ev_atable_num(mf, "window_theory_a", ev_theory_xi_amplitude());
@@ -549,9 +553,18 @@ static int mean_field(ev_atable_section **secs, ev_sweep_analysis_data **data, i
             ev_atable_num(mf, "Xi_plus_beta", fp.b);
             ev_atable_num(mf, "Xi_plus_beta_err", fp.b_err);
         }
-        const char *wn[] = {"S0", "T", "xi_minus", "xi_plus", "Xi_minus", "Xi_minus_err", "Xi_plus", "Xi_plus_err"};
-        const double *wc[] = {S0v, T, xm, xp, Xm, Xme, Xp, Xpe};
-        if ((st = ev_atable_table(mf, "window", 8, wn, m, wc))) goto done;
+        /* the half width (xi+ - xi-)/2 cancels the O(T) asymmetry of the
+         * two branches (the cubic a3): its fit is the cleanest */
+        if (!s3) {
+            ev_atable_num(mf, "Xi_half_a", fh.a);
+            ev_atable_num(mf, "Xi_half_a_err", fh.a_err);
+            ev_atable_num(mf, "Xi_half_beta", fh.b);
+            ev_atable_num(mf, "Xi_half_beta_err", fh.b_err);
+        }
+        const char *wn[] = {"S0", "T", "xi_minus", "xi_plus", "Xi_minus", "Xi_minus_err", "Xi_plus", "Xi_plus_err",
+                            "Xi_half", "Xi_half_err"};
+        const double *wc[] = {S0v, T, xm, xp, Xm, Xme, Xp, Xpe, Xh, Xhe};
+        if ((st = ev_atable_table(mf, "window", 10, wn, m, wc))) goto done;
     }
 
     /* (2) equilibrium states against gamma: control "gamma" rows, or one

@@ -2,3 +2,7 @@
 foreach name : ['test_tissue_stats', 'test_sweep_analysis', 'test_fit']
   test(name, executable(name, name + '.c', dependencies : epivae_dep), env : test_env, suite : 'analysis')
 endforeach
+analysis_write_fixtures = executable('write_fixtures', 'write_fixtures.c', dependencies : epivae_dep)
+test('test_analyze_cli', find_program('test_analyze_cli.sh'),
+  args : [epivae_analyze.full_path(), analysis_write_fixtures.full_path()],
+  depends : [epivae_analyze, analysis_write_fixtures], env : test_env, suite : 'analysis')
