@@ -3,8 +3,18 @@
 #define EV_MODULES_H
 
 /* generator physics */
+#include "ev_ape.h"
+#include "ev_ou.h"
+#include "ev_t1.h"
+#include "ev_integrate.h"
 
 /* relaxer physics */
+#include "ev_prism.h"
+#include "ev_vae.h"
+#include "ev_projected.h"
+#include "ev_minimize.h"
+#include "ev_sweep_io.h"
+#include "ev_relax.h"
 
 /* analysis */
 #include "ev_tissue_stats.h"   /* sidedness, shape indices, Lewis, Aboav-Weaire, psi6 */
