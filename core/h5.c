@@ -102,8 +102,24 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
      * so that damaged files are refused instead of misread. */
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
     if (strcmp(path, "-") == 0) {
-        if (H5Pset_fapl_core(fapl, 1 << 20, 0) < 0) goto fail_h5;
-        out->file = H5Fcreate("epivae-stdout.h5", H5F_ACC_TRUNC, fcpl, fapl);
+        /* Built in memory, written to a temporary file when closed, then
+         * copied to stdout: an image taken with H5Fget_file_image from an
+         * open 1.10-format file fails its superblock checksum on reading. */
+        const char *td = getenv("TMPDIR");
+        size_t len = strlen(td && *td ? td : "/tmp") + 32;
+        out->tmp = malloc(len);
+        if (!out->tmp) goto fail_h5;
+        snprintf(out->tmp, len, "%s/epivae-stdout.XXXXXX", td && *td ? td : "/tmp");
+        int fd = mkstemp(out->tmp);
+        if (fd < 0) {
+            free(out->tmp);
+            out->tmp = NULL;
+            goto fail_h5;
+        }
+        close(fd);
+        if (strlen(out->tmp) < sizeof ev_pending_tmp) strcpy(ev_pending_tmp, out->tmp);
+        if (H5Pset_fapl_core(fapl, 1 << 20, 1) < 0) goto fail_h5;
+        out->file = H5Fcreate(out->tmp, H5F_ACC_TRUNC, fcpl, fapl);
         if (out->file < 0) goto fail_h5;
     } else {
         out->target = strdup(path);
@@ -163,15 +179,18 @@ int ev_h5out_commit(ev_h5out *out)
 {
     int st = EV_OK;
     if (!out->target) {
-        if (H5Fflush(out->file, H5F_SCOPE_GLOBAL) < 0) st = ev_error_set(EV_EIO, "cannot finish the HDF5 image");
-        ssize_t size = st ? -1 : H5Fget_file_image(out->file, NULL, 0);
-        unsigned char *buf = size > 0 ? malloc((size_t)size) : NULL;
-        if (!st && (!buf || H5Fget_file_image(out->file, buf, (size_t)size) != size))
-            st = ev_error_set(EV_EIO, "cannot take the HDF5 file image");
-        H5Fclose(out->file);
-        if (!st && (fwrite(buf, 1, (size_t)size, stdout) != (size_t)size || fflush(stdout) != 0))
-            st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
-        free(buf);
+        if (H5Fclose(out->file) < 0) st = ev_error_set(EV_EIO, "cannot finish the HDF5 output for stdout (disk full?)");
+        out->file = H5I_INVALID_HID;
+        FILE *f = st ? NULL : fopen(out->tmp, "rb");
+        if (!st && !f) st = ev_error_set(EV_EIO, "cannot reopen the HDF5 output for stdout: %s", strerror(errno));
+        unsigned char buf[1 << 16];
+        size_t got;
+        while (f && !st && (got = fread(buf, 1, sizeof buf, f)) > 0)
+            if (fwrite(buf, 1, got, stdout) != got) st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
+        if (f && ferror(f) && !st) st = ev_error_set(EV_EIO, "cannot read back the HDF5 output for stdout");
+        if (f) fclose(f);
+        if (!st && fflush(stdout) != 0) st = ev_error_set(EV_EIO, "cannot write to standard output: %s", strerror(errno));
+        unlink(out->tmp);
         out_free(out);
         return st;
     }
