@@ -7,10 +7,16 @@
  * so the stationary law is N(0, sigma^2) and <dgamma(t) dgamma(0)> = sigma^2 e^(-t/tau)
  * for any dt. With sigma = 0 the tensions only decay and no number is drawn.
  *
- * Random numbers: a GSL generator (gsl_rng_taus2, seeded with gsl_rng_set)
- * and gsl_ran_gaussian_ziggurat, one Gaussian per edge per step, in edge
- * order. The generator's state bytes (gsl_rng_state/gsl_rng_size) can be
- * saved and restored for bit-exact checkpoints.
+ * Random numbers: one Gaussian per edge per step, in edge order, from a GSL
+ * generator (gsl_rng, seeded with gsl_rng_set) of one of two kinds:
+ *   EV_OU_RNG_XOSHIRO (default): ev_ou_rng_xoshiro256ss, xoshiro256** (Blackman
+ *     & Vigna) registered as a gsl_rng_type, with this module's own 128-layer
+ *     ziggurat (Marsaglia & Tsang's method, tables built at first use in double
+ *     precision) drawing one 64-bit word per Gaussian inline (~1.5 ns);
+ *   EV_OU_RNG_GSL_TAUS2: gsl_rng_taus2 with gsl_ran_gaussian_ziggurat (~5.4 ns
+ *     per Gaussian here, the reference).
+ * Either way the state bytes (gsl_rng_state/gsl_rng_size) can be saved and
+ * restored for bit-exact checkpoints.
  *
  * Ownership: an ev_ou owns its tension array x[n] and its generator. */
 #ifndef EV_OU_H
@@ -19,7 +25,22 @@
 #include <gsl/gsl_rng.h>
 #include <stddef.h>
 
+enum ev_ou_rng_kind { EV_OU_RNG_XOSHIRO = 0, EV_OU_RNG_GSL_TAUS2 = 1 };
+
+/* xoshiro256** as a GSL generator type: 32-bit output of gsl_rng_get (the
+ * upper half of each 64-bit word), state = 4 x uint64; seeded by splitmix64. */
+extern const gsl_rng_type *ev_ou_rng_xoshiro256ss;
+
+/* Name <-> kind ("xoshiro256ss", "gsl-taus2"); -1 if unknown. */
+int ev_ou_rng_parse(const char *s);
+const char *ev_ou_rng_kind_name(int kind);
+
+/* One standard normal deviate from an ev_ou_rng_xoshiro256ss generator (own
+ * ziggurat, one 64-bit word per draw in ~99% of the calls). */
+double ev_ou_gaussian_xoshiro(gsl_rng *r);
+
 typedef struct ev_ou {
+    int kind;       /* ev_ou_rng_kind */
     int n;          /* number of tensions (edges) */
     double *x;      /* [n] tensions dgamma_j [energy / length] */
     double tau;     /* correlation time [time] */
@@ -27,7 +48,9 @@ typedef struct ev_ou {
     double dt_cached, decay, amp; /* e^(-dt/tau), sqrt(1 - e^(-2dt/tau)) for dt_cached */
 } ev_ou;
 
-/* n tensions, all zero; generator taus2 seeded with seed. NULL on failure. */
+/* n tensions, all zero; generator of the given kind seeded with seed. NULL on failure. */
+ev_ou *ev_ou_alloc_kind(int n, double tau, unsigned long seed, int kind);
+/* The default kind (EV_OU_RNG_XOSHIRO). */
 ev_ou *ev_ou_alloc(int n, double tau, unsigned long seed);
 void ev_ou_free(ev_ou *ou); /* NULL is a no-op */
 ev_ou *ev_ou_copy(const ev_ou *ou); /* deep copy including generator state */

@@ -38,6 +38,7 @@ void ev_integrate_params_default(ev_integrate_params *p)
     p->t1_length = 1.5;
     p->t1_tension = EV_T1_TENSION_ZERO;
     p->seed = 1;
+    p->rng = EV_OU_RNG_XOSHIRO;
     p->history_interval = 1.0;
 }
 
@@ -56,6 +57,7 @@ int ev_integrate_params_check(const ev_integrate_params *p)
     if (!(p->t1_length > 1 && p->t1_length * p->t1_threshold < 1))
         return ev_error_set(EV_EINVAL, "T1 length factor must exceed 1 (the new edge must not be short again) and keep the edge below 1 (got %g)", p->t1_length);
     if (p->t1_tension < 0 || p->t1_tension > 3) return ev_error_set(EV_EINVAL, "unknown T1 tension rule %d", p->t1_tension);
+    if (p->rng != EV_OU_RNG_XOSHIRO && p->rng != EV_OU_RNG_GSL_TAUS2) return ev_error_set(EV_EINVAL, "unknown generator kind %d", p->rng);
     if (!(p->history_interval > 0 && isfinite(p->history_interval))) return ev_error_set(EV_EINVAL, "history interval must be positive");
     return EV_OK;
 }
@@ -120,7 +122,7 @@ ev_integrate *ev_integrate_alloc(const ev_tissue *t0, const ev_integrate_params 
     if (!g->t->edge_v && ev_tissue_build_edges(g->t)) goto fail;
     if (ev_tissue_validate(g->t)) goto fail;
     ev_tissue_wrap(g->t);
-    if (!(g->ou = ev_ou_alloc(g->t->ne, p->tau, p->seed))) goto fail;
+    if (!(g->ou = ev_ou_alloc_kind(g->t->ne, p->tau, p->seed, p->rng))) goto fail;
     if (alloc_scratch(g)) goto fail;
     return g;
 fail:
@@ -381,6 +383,7 @@ int ev_integrate_write_checkpoint(hid_t loc, const ev_integrate *g)
     hid_t c = H5Gopen2(loc, "checkpoint", H5P_DEFAULT);
     if (c < 0) return ev_error_set(EV_EIO, "cannot open group checkpoint");
     st = ev_h5_attr_write_string(c, "rng_name", ev_ou_rng_name(g->ou));
+    if (!st) st = ev_h5_attr_write_string(c, "rng", ev_ou_rng_kind_name(p->rng));
     if (!st) st = ev_h5_attr_write_int(c, "step", g->step);
     if (!st) st = ev_h5_attr_write_int(c, "t1_count", g->t1_count);
     if (!st) st = ev_h5_attr_write_int(c, "t1_refused", g->t1_refused);
@@ -454,7 +457,7 @@ int ev_integrate_read_checkpoint(hid_t loc, ev_integrate **out)
         return ev_error_set(EV_EFORMAT, "cannot open group checkpoint");
     }
     int64_t step = 0, t1c = 0, t1r = 0, nq = 0, seed = 0;
-    char tname[32], rname[64];
+    char tname[32], rname[64], kname[32];
     st = ev_h5_attr_read_int(c, "step", &step);
     if (!st) st = ev_h5_attr_read_int(c, "t1_count", &t1c);
     if (!st) st = ev_h5_attr_read_int(c, "t1_refused", &t1r);
@@ -473,9 +476,15 @@ int ev_integrate_read_checkpoint(hid_t loc, ev_integrate **out)
     if (!st) st = ev_h5_attr_read_int(c, "seed", &seed);
     if (!st) st = ev_h5_attr_read_double(c, "history_interval", &p.history_interval);
     if (!st) st = ev_h5_attr_read_string(c, "rng_name", rname, sizeof rname);
+    if (!st) st = ev_h5_attr_read_string(c, "rng", kname, sizeof kname);
     H5Gclose(c);
     if (st) goto fail;
     p.t1_tension = ev_integrate_t1_tension_parse(tname);
+    p.rng = ev_ou_rng_parse(kname);
+    if (p.rng < 0) {
+        st = ev_error_set(EV_EFORMAT, "unknown generator '%s'", kname);
+        goto fail;
+    }
     p.seed = (unsigned long)seed;
     if (p.t1_tension < 0) {
         st = ev_error_set(EV_EFORMAT, "unknown t1_tension '%s'", tname);

@@ -44,6 +44,8 @@ static const char usage_text[] =
     "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
     "Run control:\n"
     "  --seed S             seed of the random generator (1)\n"
+    "  --rng KIND           xoshiro256ss (own ziggurat, fast; default) | gsl-taus2\n"
+    "                       (gsl_ran_gaussian_ziggurat, the GSL reference)\n"
     "  --history-interval T sample /history every T time units (1)\n"
     "  --checkpoint FILE    write the full state to FILE every --checkpoint-interval\n"
     "                       time units (50) and on SIGINT/SIGTERM (then exit 130/143)\n"
@@ -151,7 +153,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
             "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
             "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
             "--target-d", "--d-tolerance", "--target-max-attempts", "--checkpoint", "--checkpoint-interval",
-            "--resume", "--history-interval", "--quench-seed", NULL};
+            "--resume", "--history-interval", "--quench-seed", "--rng", NULL};
         int known = 0;
         for (int k = 0; with_value[k]; k++)
             if (strcmp(a, with_value[k]) == 0) known = 1;
@@ -196,6 +198,10 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         else if (!strcmp(a, "--checkpoint-interval")) c->ck_interval = positive(a, val);
         else if (!strcmp(a, "--history-interval")) c->par.history_interval = positive(a, val);
         else if (!strcmp(a, "--resume")) c->resume = val;
+        else if (!strcmp(a, "--rng")) {
+            c->par.rng = ev_ou_rng_parse(val);
+            if (c->par.rng < 0) bad("--rng must be xoshiro256ss or gsl-taus2, got '%s'", val);
+        }
     }
 }
 
@@ -295,7 +301,7 @@ static int write_params(hid_t f, const config *c)
     if (!st) st = ev_h5_attr_write_double(f, "target_d", c->target_d);
     if (!st) st = ev_h5_attr_write_double(f, "d_tolerance", c->d_tol);
     if (!st) st = ev_h5_attr_write_int(f, "target_max_attempts", c->target_max);
-    if (!st) st = ev_h5_attr_write_string(f, "rng", "gsl_rng_taus2 + gsl_ran_gaussian_ziggurat");
+    if (!st) st = ev_h5_attr_write_string(f, "rng", ev_ou_rng_kind_name(p->rng));
     return st;
 }
 

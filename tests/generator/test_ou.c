@@ -9,9 +9,52 @@
 #include <stdlib.h>
 #include <string.h>
 
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Kolmogorov-Smirnov distance of m draws from N(0,1), and the fraction
+ * beyond |x| > 3.442619855899 (the ziggurat's tail start), 2 (1 - Phi(R)). */
+static void check_normal(int kind)
+{
+    const int m = 1000000;
+    ev_ou *ou = ev_ou_alloc_kind(1, 1.0, 99, kind);
+    double *x = malloc(m * sizeof *x);
+    double s1 = 0, s2 = 0, s4 = 0;
+    int tail = 0;
+    for (int i = 0; i < m; i++) {
+        x[i] = ev_ou_gaussian(ou, 1.0);
+        s1 += x[i];
+        s2 += x[i] * x[i];
+        s4 += x[i] * x[i] * x[i] * x[i];
+        tail += fabs(x[i]) > 3.442619855899;
+    }
+    qsort(x, m, sizeof *x, cmp_d);
+    double D = 0;
+    for (int i = 0; i < m; i++) {
+        double F = 0.5 * erfc(-x[i] / sqrt(2.0));
+        D = fmax(D, fmax(fabs(F - (double)i / m), fabs(F - (double)(i + 1) / m)));
+    }
+    double ptail = erfc(3.442619855899 / sqrt(2.0)), etail = tail / (double)m;
+    const char *name = ev_ou_rng_kind_name(kind);
+    fprintf(stderr, "%s: mean %.2e, var %.5f, kurtosis %.4f, KS D = %.2e (1%% critical %.2e), tail %.3e vs %.3e\n",
+            name, s1 / m, s2 / m, s4 / m, D, 1.63 / sqrt(m), etail, ptail);
+    CHECK(fabs(s1 / m) < 5 / sqrt(m), "%s mean %g", name, s1 / m);
+    CHECK(fabs(s2 / m - 1) < 5 * sqrt(2.0 / m), "%s variance %g", name, s2 / m);
+    CHECK(fabs(s4 / m - 3) < 5 * sqrt(96.0 / m), "%s fourth moment %g", name, s4 / m);
+    CHECK(D < 1.63 / sqrt(m), "%s KS distance %g", name, D);
+    CHECK(fabs(etail - ptail) < 5 * sqrt(ptail / m), "%s tail fraction %g vs %g", name, etail, ptail);
+    free(x);
+    ev_ou_free(ou);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
+    check_normal(EV_OU_RNG_XOSHIRO);
+    check_normal(EV_OU_RNG_GSL_TAUS2);
     const int n = 40000;
     const double sigma = 0.5, tau = 1.0, s2 = sigma * sigma;
     double dts[] = {1e-3, 0.05, 0.5};
