@@ -48,17 +48,17 @@ void ev_ape_edge_vectors(const ev_tissue *t, const double *p, double *d, double 
 void ev_ape_cell_geometry(const ev_tissue *t, const double *d, const double *len, double *area,
                           double *perim)
 {
+    const int *restrict edge_c = t->edge_c;
     for (int c = 0; c < t->nc; c++) {
         const int *ce = t->cell_e + (size_t)c * EV_MAX_SIDES;
         int n = t->cell_n[c];
         double X = 0.0, Y = 0.0, A = 0.0, P = 0.0;
         for (int j = 0; j < n; j++) {
             int e = ce[j];
-            double sx = d[2 * e], sy = d[2 * e + 1];
-            if (t->edge_c[2 * e] != c) {
-                sx = -sx;
-                sy = -sy;
-            }
+            /* +1 when c traverses e tail->head; computed without a branch,
+             * since the orientation is a coin flip the predictor cannot learn */
+            double sg = (double)(2 * (edge_c[2 * e] == c) - 1);
+            double sx = sg * d[2 * e], sy = sg * d[2 * e + 1];
             A += X * sy - Y * sx;
             X += sx;
             Y += sy;

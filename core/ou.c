@@ -108,31 +108,65 @@ static inline int zig_slow(xoshiro_state *st, int i, double x, double *out)
     return 0;
 }
 
-/* One standard normal deviate; the fast path keeps to registers. */
+/* Flip the sign of r by bit 56 of w without a branch (a coin flip the
+ * predictor cannot learn). */
+static inline double zig_sign(double r, uint64_t w)
+{
+    union { double d; uint64_t u; } c = {r};
+    c.u ^= (w << 7) & 0x8000000000000000ULL;
+    return c.d;
+}
+
+/* One standard normal deviate (general entry; state in memory). */
 static inline double zig_draw(xoshiro_state *st)
 {
     for (;;) {
         uint64_t w = xoshiro_next(st);
-        int i = (int)(w >> 57);                                      /* top 7 bits: layer */
+        int i = (int)(w >> 57);                                            /* top 7 bits: layer */
         double u = (double)(int64_t)(w & 0x1fffffffffffffULL) * 0x1.0p-53; /* low 53 bits */
-        double x = u * zx[i];
-        double r;
-        if (x < zx[i + 1]) r = x;
-        else if (!zig_slow(st, i, x, &r)) continue;
-        /* bit 56 of w is the sign, applied without a branch (it is a coin flip) */
-        union { double d; uint64_t u; } c = {r};
-        c.u ^= (w << 7) & 0x8000000000000000ULL;
-        return c.d;
+        double x = u * zx[i], r;
+        if (x < zx[i + 1]) return zig_sign(x, w);
+        if (zig_slow(st, i, x, &r)) return zig_sign(r, w);
     }
 }
 
-/* n deviates times s added to f * x[i]: x[i] <- f x[i] + s N(0,1), with the
- * generator state held in locals for the fast path. */
+static __attribute__((noinline)) int zig_slow_call(xoshiro_state *st, int i, double x, double *r)
+{
+    return zig_slow(st, i, x, r);
+}
+
+/* x[k] <- f x[k] + s N(0,1) for k < n: the same draws as zig_draw, with the
+ * generator state in local variables (registers) on the fast path and
+ * written back only around the rare wedge/tail test. */
 static void zig_ou_fill(xoshiro_state *st, int n, double *restrict x, double f, double s)
 {
-    xoshiro_state loc = *st;
-    for (int k = 0; k < n; k++) x[k] = f * x[k] + s * zig_draw(&loc);
-    *st = loc;
+    uint64_t s0 = st->s[0], s1 = st->s[1], s2 = st->s[2], s3 = st->s[3];
+    for (int k = 0; k < n; k++) {
+        double r;
+        uint64_t w;
+        for (;;) {
+            w = rotl64(s1 * 5, 7) * 9;
+            uint64_t t = s1 << 17;
+            s2 ^= s0;
+            s3 ^= s1;
+            s1 ^= s2;
+            s0 ^= s3;
+            s2 ^= t;
+            s3 = rotl64(s3, 45);
+            int i = (int)(w >> 57);
+            double x = (double)(int64_t)(w & 0x1fffffffffffffULL) * 0x1.0p-53 * zx[i];
+            if (x < zx[i + 1]) {
+                r = x;
+                break;
+            }
+            st->s[0] = s0, st->s[1] = s1, st->s[2] = s2, st->s[3] = s3;
+            int ok = zig_slow_call(st, i, x, &r);
+            s0 = st->s[0], s1 = st->s[1], s2 = st->s[2], s3 = st->s[3];
+            if (ok) break;
+        }
+        x[k] = f * x[k] + s * zig_sign(r, w);
+    }
+    st->s[0] = s0, st->s[1] = s1, st->s[2] = s2, st->s[3] = s3;
 }
 
 double ev_ou_gaussian_xoshiro(gsl_rng *r)

@@ -6,6 +6,15 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
+
+/* CPU time of this thread [s]: robust against other processes sharing the cores. */
+static double cpu_time(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 int main(int argc, char **argv)
 {
@@ -27,17 +36,28 @@ int main(int argc, char **argv)
     }
     ev_integrate_run(g, warm, -1);
     int64_t t1 = g->t1_count;
-    double w0 = ev_wall_time();
+    double w0 = ev_wall_time(), c0 = cpu_time();
     ev_integrate_run(g, timed, -1);
-    double w1 = ev_wall_time();
+    double w1 = ev_wall_time(), c1 = cpu_time();
     /* OU alone, same number of steps, on a copy of the tensions */
     ev_ou *ou = ev_ou_copy(g->ou);
-    double w2 = ev_wall_time();
+    double c2 = cpu_time();
     for (long i = 0; i < timed; i++) ev_ou_step(ou, p.dt, 0.5);
-    double w3 = ev_wall_time();
-    printf("N=%d us_per_step=%.3f t1_per_step=%.3f ou_us_per_step=%.3f d=%.4f\n", t->nc,
-           1e6 * (w1 - w0) / timed, (double)(g->t1_count - t1) / timed, 1e6 * (w3 - w2) / timed,
-           ev_tissue_disorder(g->t));
+    double c3 = cpu_time();
+    /* relax-phase step (sigma = 0: no random numbers) */
+    ev_integrate *r = ev_integrate_copy(g);
+    r->quench_start = r->step; /* sigma = 0 from now on */
+    r->n_quench = 0;
+    r->n_melt = r->step;
+    r->n_relax = timed + 1;
+    double c4 = cpu_time();
+    ev_integrate_run(r, timed, -1);
+    double c5 = cpu_time();
+    printf("N=%d wall_us_per_step=%.3f cpu_us_per_step=%.3f t1_per_step=%.3f ou_cpu_us_per_step=%.3f "
+           "relax_cpu_us_per_step=%.3f d=%.4f\n",
+           t->nc, 1e6 * (w1 - w0) / timed, 1e6 * (c1 - c0) / timed, (double)(g->t1_count - t1) / timed,
+           1e6 * (c3 - c2) / timed, 1e6 * (c5 - c4) / timed, ev_tissue_disorder(g->t));
+    ev_integrate_free(r);
     ev_ou_free(ou);
     ev_integrate_free(g);
     ev_tissue_free(t);
