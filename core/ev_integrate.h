@@ -102,7 +102,9 @@ double ev_integrate_time(const ev_integrate *g);
  * quench_seed) before the quench has started (EV_EINVAL otherwise). */
 int ev_integrate_set_quench(ev_integrate *g, double rate, int reseed, unsigned long quench_seed);
 
-/* One time step (the four stages above). EV_ENOMEM if the history cannot grow. */
+/* One time step (the four stages above). EV_ENOMEM if the history cannot grow,
+ * EV_ENOCONV if at a history sample the energy is not finite or a cell area
+ * is not positive (dt beyond the stable range). */
 int ev_integrate_iterate(ev_integrate *g);
 /* Up to n steps, stopping at the end of the protocol or at step `until`
  * (whichever comes first; until < 0: no limit). */

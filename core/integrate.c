@@ -36,7 +36,7 @@ void ev_integrate_params_default(ev_integrate_params *p)
     p->relax_time = 1000.0;
     p->t1_threshold = 0.01;
     p->t1_length = 1.5;
-    p->t1_tension = EV_T1_TENSION_ZERO;
+    p->t1_tension = EV_T1_TENSION_REDRAW;
     p->seed = 1;
     p->rng = EV_OU_RNG_XOSHIRO;
     p->history_interval = 1.0;
@@ -190,6 +190,9 @@ int ev_integrate_set_quench(ev_integrate *g, double rate, int reseed, unsigned l
 
 static int history_push(ev_integrate *g, double energy, double sigma)
 {
+    if (!isfinite(energy))
+        return ev_error_set(EV_ENOCONV, "integration unstable: energy not finite at t = %g (reduce dt, now %g)",
+                            ev_integrate_time(g), g->par.dt);
     if (g->nhist == g->hist_cap) {
         size_t cap = g->hist_cap ? 2 * g->hist_cap : 256;
         double *a = realloc(g->h_time, cap * sizeof *a);
@@ -263,7 +266,12 @@ int ev_integrate_iterate(ev_integrate *g)
     ev_ape_cell_geometry(t, g->d, g->len, g->area, g->perim);
     if (g->step % g->history_every == 0 && !(g->nhist && g->h_time[g->nhist - 1] == ev_integrate_time(g))) {
         double E = ev_ape_energy_geom(t, &g->ape, g->ou->x, g->len, g->area, g->perim);
-        if (history_push(g, E, sigma)) return EV_ENOMEM;
+        int st = history_push(g, E, sigma);
+        if (st) return st;
+        for (int c = 0; c < t->nc; c++)
+            if (!(g->area[c] > 0))
+                return ev_error_set(EV_ENOCONV, "integration unstable: cell %d has area %g at t = %g (reduce dt, now %g)",
+                                    c, g->area[c], ev_integrate_time(g), g->par.dt);
     }
     ev_ape_gradient_geom(t, &g->ape, g->ou->x, g->d, g->len, g->area, g->perim, g->grad);
     const double dt = g->par.dt, Lx = t->box[0], Ly = t->box[1];

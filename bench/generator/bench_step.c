@@ -1,6 +1,6 @@
 /* Time per melt step of ev_integrate (sigma = 0.5, T1s on) for an nx x ny
  * lattice: warm up (melt) first, then time. Usage:
- *   bench_step NX NY WARMUP_STEPS TIMED_STEPS [t1_tension]
+ *   bench_step NX NY WARMUP_STEPS TIMED_STEPS [t1_tension [rng]]
  * Prints: N, us/step, T1s/step during the timed part, and the OU share. */
 #include "epivae.h"
 
@@ -19,7 +19,7 @@ static double cpu_time(void)
 int main(int argc, char **argv)
 {
     if (argc < 5) {
-        fprintf(stderr, "usage: %s NX NY WARMUP TIMED [zero|keep|redraw|negate]\n", argv[0]);
+        fprintf(stderr, "usage: %s NX NY WARMUP TIMED [zero|keep|redraw|negate [xoshiro256ss|gsl-taus2]]\n", argv[0]);
         return 2;
     }
     int nx = atoi(argv[1]), ny = atoi(argv[2]);
@@ -28,6 +28,7 @@ int main(int argc, char **argv)
     ev_integrate_params p;
     ev_integrate_params_default(&p);
     if (argc > 5) p.t1_tension = ev_integrate_t1_tension_parse(argv[5]);
+    if (argc > 6) p.rng = ev_ou_rng_parse(argv[6]);
     p.melt_time = 1e9;
     ev_integrate *g = t ? ev_integrate_alloc(t, &p) : NULL;
     if (!g) {
@@ -53,9 +54,9 @@ int main(int argc, char **argv)
     double c4 = cpu_time();
     ev_integrate_run(r, timed, -1);
     double c5 = cpu_time();
-    printf("N=%d wall_us_per_step=%.3f cpu_us_per_step=%.3f t1_per_step=%.3f ou_cpu_us_per_step=%.3f "
+    printf("rng=%s N=%d wall_us_per_step=%.3f cpu_us_per_step=%.3f t1_per_step=%.3f ou_cpu_us_per_step=%.3f "
            "relax_cpu_us_per_step=%.3f d=%.4f\n",
-           t->nc, 1e6 * (w1 - w0) / timed, 1e6 * (c1 - c0) / timed, (double)(g->t1_count - t1) / timed,
+           ev_ou_rng_kind_name(p.rng), t->nc, 1e6 * (w1 - w0) / timed, 1e6 * (c1 - c0) / timed, (double)(g->t1_count - t1) / timed,
            1e6 * (c3 - c2) / timed, 1e6 * (c5 - c4) / timed, ev_tissue_disorder(g->t));
     ev_integrate_free(r);
     ev_ou_free(ou);

@@ -153,8 +153,10 @@ int main(void)
     }
     CHECK(reversed >= 50, "only %d reversals tried", reversed);
 
-    /* 4. The integrator: every step with T1s keeps the tissue valid. */
+    /* 4. The integrator: every step with T1s keeps the tissue valid (rule
+     *    'keep', which flips short edges back and forth: the stress case). */
     ev_integrate *m = gen_test_melt(8, 8, 0, 0.5, 5);
+    m->par.t1_tension = EV_T1_TENSION_KEEP;
     int64_t last = 0;
     int checked = 0;
     for (int s = 0; s < 20000; s++) {
