@@ -1,0 +1,206 @@
+#!/usr/bin/python3
+"""Shared helpers of the epivae figure scripts (workflow/scripts/*.py).
+
+Every figure script is called as `/usr/bin/python3 SCRIPT.py SPEC`, SPEC a JSON object written by
+the Snakefile: "out" (the output path without extension), "config" (the configuration's name) and
+the HDF5 files it reads. The scripts read only the tools' HDF5 outputs (epivae-tissue,
+epivae-sweep, epivae-analysis); the closed forms below are the paper's equations, used for the
+theory curves drawn beside the data.
+"""
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import h5py  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+# ---------------------------------------------------------------- closed forms (main text, SM III)
+Q6 = 2 ** 1.5 * 3 ** 0.25                      # perimeter of the unit-area regular hexagon
+WINDOW_A = 3 ** (2 / 3) * 2 ** (-5 / 6)        # |Xi| = WINDOW_A T^(1/2)
+ISOTHERM_C = 2 ** (25 / 6) * 3 ** (-19 / 12)   # gamma = -c Xi^3
+CHI_MINUS_A = -3 ** 0.25 / (4 * math.sqrt(2))  # chi- |T|
+CHI_PLUS_A = CHI_MINUS_A / 2                   # chi+ T
+
+
+def xi_star(q):
+    return q / 4.0
+
+
+def s0_star(q, gamma=0.0):
+    """Critical point S0* = 3 2^(-1/3) q^(2/3) (minus gamma/4 at lateral tension gamma)."""
+    return 3 * 2 ** (-1 / 3) * q ** (2 / 3) - gamma / 4.0
+
+
+def boundary(xi, q, gamma=0.0):
+    """Eq. 7: S0(xi) = (q + 2 xi)/xi^(1/3) - gamma/4."""
+    xi = np.asarray(xi, float)
+    return (q + 2 * xi) / np.cbrt(xi) - gamma / 4.0
+
+
+def p0_of_xi(xi, S0, gamma=0.0):
+    """Eq. 5 with A = xi^(2/3)."""
+    A = np.asarray(xi, float) ** (2 / 3)
+    return np.sqrt(A) * (S0 - 2 * A + gamma / 4.0)
+
+
+# ---------------------------------------------------------------- I/O
+
+def spec():
+    if len(sys.argv) != 2:
+        sys.exit(f"usage: {os.path.basename(sys.argv[0])} SPEC-JSON")
+    return json.loads(sys.argv[1])
+
+
+def _val(v):
+    if isinstance(v, (bytes, np.bytes_)):
+        return v.decode()
+    if isinstance(v, np.ndarray) and v.shape == ():
+        return v[()]
+    return v
+
+
+def attrs(path, group="/"):
+    """Root (or group) attributes of an HDF5 file, strings decoded."""
+    with h5py.File(path, "r") as f:
+        return {k: _val(v) for k, v in f[group].attrs.items()}
+
+
+def table(path, group):
+    """An epivae-analysis table (a group of equal-length 1-D datasets) as a dict of arrays."""
+    with h5py.File(path, "r") as f:
+        if group not in f:
+            return {}
+        g = f[group]
+        return {k: (np.array([_val(x) for x in g[k][()]]) if g[k].dtype.kind in "OS" else g[k][()])
+                for k in g}
+
+
+def check_schema(path, schema):
+    s = attrs(path).get("schema")
+    if s != schema:
+        sys.exit(f"{path}: schema {s!r}, expected {schema!r}")
+
+
+def analysis(path, index=0):
+    """(attributes, path) of /files/NNN of an epivae-analysis file."""
+    check_schema(path, "epivae-analysis")
+    return attrs(path, f"files/{index:03d}")
+
+
+def steps(path, index=0):
+    """The per-step table of a sweep's analysis, sorted by the control value."""
+    t = table(path, f"files/{index:03d}/steps")
+    o = np.argsort(t["control"], kind="stable")
+    return {k: v[o] for k, v in t.items()}
+
+
+def read_tissue(path, prefix=""):
+    """box [2], positions [nv,2], list of vertex-index arrays (CCW) of a tissue (or /input)."""
+    with h5py.File(path, "r") as f:
+        g = f[prefix] if prefix else f
+        box = g["box"][()]
+        pos = g["vertices/position"][()]
+        off = g["cells/offset"][()]
+        vert = g["cells/vertex"][()]
+    cells = [vert[off[c]:off[c + 1]] for c in range(len(off) - 1)]
+    return box, pos, cells
+
+
+def read_sweep(path, names):
+    check_schema(path, "epivae-sweep")
+    with h5py.File(path, "r") as f:
+        return {n: f["sweep/" + n][()] for n in names if "sweep/" + n in f}
+
+
+def unwrap(poly, box):
+    """Vertex coordinates [n,2] of one cell made contiguous by the minimum image (around vertex 0)."""
+    d = poly - poly[0]
+    d -= box * np.round(d / box)
+    return poly[0] + d
+
+
+def cell_polygons(pos, cells, box):
+    return [unwrap(pos[c], box) for c in cells]
+
+
+def save(fig, out):
+    """Write OUT.png and OUT.pdf."""
+    d = os.path.dirname(out)
+    if d:
+        os.makedirs(d, exist_ok=True)
+    fig.savefig(out + ".png", dpi=150, bbox_inches="tight")
+    fig.savefig(out + ".pdf", bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {out}.png, {out}.pdf")
+
+
+def config_note(fig, sp, extra=""):
+    """A small footer naming the configuration (figures from 'quick' are not the paper's resolution)."""
+    fig.text(0.995, 0.003, f"epivae, configuration '{sp['config']}'" + (f"; {extra}" if extra else ""),
+             ha="right", va="bottom", fontsize=6, color="0.45")
+
+
+# sidedness colours (Fig. S1, snapshots)
+SIDE_COLORS = {3: "#000000", 4: "#d62728", 5: "#1f77b4", 6: "#e8e8e8", 7: "#2ca02c", 8: "#9467bd",
+               9: "#8c564b", 10: "#e377c2"}
+
+
+def side_color(n):
+    return SIDE_COLORS.get(int(n), "#7f7f7f")
+
+
+def finite(x):
+    try:
+        return x is not None and math.isfinite(float(x))
+    except (TypeError, ValueError):
+        return False
+
+
+def window_points(sweeps):
+    """Rigidity-diagram points from analysed xi sweeps [{S0, analysis}]: list of dicts with S0,
+    xi_minus/xi_plus estimates and half brackets (NaN when the sweep found no floppy window)."""
+    pts = []
+    for s in sweeps:
+        a = analysis(s["analysis"])
+        n = int(a.get("n_windows", 0)) if finite(a.get("n_windows", 0)) else 0
+        pts.append({"S0": s["S0"], "n_windows": n,
+                    "xi_minus": a.get("xi_minus_est", np.nan) if n else np.nan,
+                    "xi_minus_err": a.get("xi_minus_err", np.nan) if n else np.nan,
+                    "xi_plus": a.get("xi_plus_est", np.nan) if n else np.nan,
+                    "xi_plus_err": a.get("xi_plus_err", np.nan) if n else np.nan,
+                    "n_unconverged": a.get("n_unconverged", 0)})
+    return pts
+
+
+def diagram(ax, groups, colors, label_fn, title):
+    """Rigidity diagram S0(xi): Eq. 7 from each group's measured q* (its p0-sweep analysis), the
+    critical point (hollow circle), and the windows [xi-, xi+] of its xi sweeps (points)."""
+    drawn = False
+    xx = np.geomspace(0.2, 3.0, 400)
+    for grp, col in zip(groups, colors):
+        a = analysis(grp["p0"])
+        q = a.get("q_star")
+        g = grp["gamma"]
+        if finite(q):
+            ax.plot(xx, boundary(xx, q, g), "-", color=col, lw=1.2, label=label_fn(grp, a))
+            ax.plot([xi_star(q)], [s0_star(q, g)], "o", mfc="white", mec=col, ms=8, mew=1.5)
+        pts = window_points(grp["sweeps"])
+        for p in pts:
+            if p["n_windows"]:
+                ax.errorbar([p["xi_minus"], p["xi_plus"]], [p["S0"]] * 2,
+                            xerr=[p["xi_minus_err"], p["xi_plus_err"]], fmt="o", color=col, ms=4)
+                drawn = True
+            else:
+                ax.plot([xi_star(q) if finite(q) else 1.0], [p["S0"]], "x", color=col, ms=5)
+    ax.set_xscale("log")
+    ax.set_xlim(0.2, 3.0)
+    ax.set_xlabel("ξ")
+    ax.set_ylabel("S0")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7, loc="upper center")
+    return drawn

@@ -1,0 +1,123 @@
+#!/usr/bin/python3
+"""Fig. S2: (a-c) <p> against p0 for the disorder levels (projected p0 sweeps): (a) zoom near
+small p0 with q_min marked, (b) full range, (c) |<p> - p0| on a log axis with q* marked;
+(d) renormalized perimeters against xi for the hexagonal lattice; (e) rigidity diagram at
+gamma = 0 for the disorder levels, (f) for one level at several gamma."""
+import numpy as np
+
+import common as C
+
+sp = C.spec()
+levels = sp["levels"]
+COL = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"]
+fig, axes = C.plt.subplots(2, 3, figsize=(13.5, 8.2))
+ax_a, ax_b, ax_c, ax_d, ax_e, ax_f = axes.ravel()
+
+data = []
+for i, lv in enumerate(levels):
+    a = C.analysis(lv["p0"])
+    st = C.steps(lv["p0"])
+    ok = st["converged"] > 0
+    data.append((lv, a, st, ok, COL[i % len(COL)]))
+
+# ---- (b) full range, (a) zoom, (c) deviation
+for lv, a, st, ok, col in data:
+    lab = f"{lv['name']} (d = {a['d']:.3f})"
+    for ax in (ax_a, ax_b):
+        ax.plot(st["p0"][ok], st["mean_p"][ok], "o-", ms=2.5, lw=0.8, color=col, label=lab)
+        if (~ok).any():
+            ax.plot(st["p0"][~ok], st["mean_p"][~ok], "x", color=col, ms=5)
+    dev = np.maximum(st["dev_mean"][ok], 1e-16)
+    ax_c.semilogy(st["p0"][ok], dev, "o-", ms=2.5, lw=0.8, color=col, label=lab)
+    dmax = np.maximum(st["dev_max"][ok], 1e-16)
+    ax_c.semilogy(st["p0"][ok], dmax, ":", lw=0.8, color=col)
+
+p0min = min(st["p0"].min() for _, _, st, _, _ in data) if data else 3.4
+p0max = max(st["p0"].max() for _, _, st, _, _ in data) if data else 4.4
+qmins = [a["q_min"] for _, a, _, _, _ in data if C.finite(a.get("q_min"))]
+qstars = [a["q_star"] for _, a, _, _, _ in data if C.finite(a.get("q_star"))]
+# zoom window: small p0 up to the largest q_min (+ margin)
+za = (p0min, (max(qmins) + 0.05) if qmins else p0min + 0.4)
+ya = ((min(qmins) - 0.02) if qmins else 3.7, (max(qmins) + 0.05) if qmins else 3.9)
+ax_a.set_xlim(*za)
+ax_a.set_ylim(*ya)
+for _, a, _, _, col in data:
+    if C.finite(a.get("q_min")):
+        ax_a.annotate("", xy=(za[0], a["q_min"]), xytext=(za[0] + 0.06 * (za[1] - za[0]), a["q_min"]),
+                      arrowprops=dict(arrowstyle="->", color="red", lw=1.4))
+        ax_a.text(za[0] + 0.07 * (za[1] - za[0]), a["q_min"], f"q_min = {a['q_min']:.3f}",
+                  color=col, va="center", fontsize=8)
+ax_a.axhline(C.Q6, color="0.5", lw=0.6, ls="--")
+ax_a.text(za[1], C.Q6, "q6 ", ha="right", va="bottom", fontsize=7, color="0.4")
+ax_a.set_title("(a) zoom at small p0; arrows: q_min", fontsize=10)
+
+x = np.linspace(p0min, p0max, 2)
+ax_b.plot(x, x, "k--", lw=0.7, label="⟨p⟩ = p0")
+ax_b.axhline(C.Q6, color="0.5", lw=0.6, ls="--")
+ax_b.add_patch(C.plt.Rectangle((za[0], ya[0]), za[1] - za[0], ya[1] - ya[0], fill=False, ls="--", lw=0.8))
+if qstars:
+    zc = (min(qstars) - 0.1, max(qstars) + 0.1)
+    ax_b.add_patch(C.plt.Rectangle((zc[0], min(qmins + [C.Q6]) - 0.01), zc[1] - zc[0],
+                                   zc[1] - min(qmins + [C.Q6]) + 0.01, fill=False, ls=":", lw=0.8))
+ax_b.set_title("(b) full range; boxes: panels a (dashed), c (dotted)", fontsize=10)
+ax_b.legend(fontsize=7, loc="upper left")
+
+ylo = 1e-16
+for _, a, _, _, col in data:
+    if C.finite(a.get("q_star")):
+        ax_c.annotate("", xy=(a["q_star"], 3e-11), xytext=(a["q_star"], 3e-13),
+                      arrowprops=dict(arrowstyle="<-", color="red", lw=1.4))
+        ax_c.text(a["q_star"], 5e-11, f"q* = {a['q_star']:.3f}", rotation=90, ha="center", va="bottom",
+                  color=col, fontsize=7)
+ax_c.axhline(sp.get("threshold", 1e-6) if "threshold" in sp else 1e-6, color="0.5", lw=0.6, ls="--")
+ax_c.text(p0max, 1.2e-6, "threshold", ha="right", va="bottom", fontsize=7, color="0.4")
+if qstars:
+    ax_c.set_xlim(min(qstars) - 0.15, max(qstars) + 0.15)
+ax_c.set_ylim(ylo, 1)
+ax_c.set_title("(c) |⟨p⟩ − p0| (solid), max_k |p_k − p0| (dotted); arrows: q*", fontsize=10)
+for ax in (ax_a, ax_b, ax_c):
+    ax.set_xlabel("p0")
+ax_a.set_ylabel("⟨p⟩")
+ax_b.set_ylabel("⟨p⟩")
+ax_c.set_ylabel("|⟨p⟩ − p0|")
+
+# ---- (d) hexagonal lattice, <p> against xi (analogous to Fig. 2c)
+hx = sp.get("hex", {})
+if hx.get("xi"):
+    g = hx.get("gamma", 0)
+    for j, s in enumerate(hx["xi"]):
+        st = C.steps(s["analysis"])
+        ok = st["converged"] > 0
+        col = COL[j % len(COL)]
+        ax_d.plot(st["xi"][ok], st["mean_p"][ok], "o", ms=3, color=col, label=f"⟨p⟩, S0 = {s['S0']:g}")
+        xx = np.linspace(st["xi"].min(), st["xi"].max(), 300)
+        ax_d.plot(xx, C.p0_of_xi(xx, s["S0"], g), "--", color=col, lw=0.8, alpha=0.8)
+    ax_d.axhline(C.Q6, color="red", lw=1.2, label="q_min = q* = q6")
+    ax_d.set_xscale("log")
+    ax_d.set_ylim(3.4, 4.3)
+    ax_d.set_title(f"(d) hexagonal lattice ({hx['name']}), γ = {g:g}; dashed: p0(ξ)", fontsize=10)
+    ax_d.legend(fontsize=7, loc="lower center")
+else:
+    ax_d.text(0.5, 0.5, "not in this configuration", ha="center", transform=ax_d.transAxes)
+ax_d.set_xlabel("ξ")
+ax_d.set_ylabel("⟨p⟩")
+
+
+e = sp.get("diag_e", [])
+if e:
+    C.diagram(ax_e, e, COL, lambda grp, a: f"{grp['name']} (d = {a['d']:.3f}), q* = {a['q_star']:.3f}",
+            "(e) γ = 0: Eq. 7 (lines), ξ sweeps (points), critical points (○)")
+    ax_e.set_ylim(5.6, None)
+f = sp.get("diag_f", [])
+if f:
+    C.diagram(ax_f, f, ["#1f77b4", "k", "#d62728", "#2ca02c"],
+            lambda grp, a: f"γ = {grp['gamma']:g}",
+            f"(f) {f[0]['name']} at several γ (q* measured)")
+for ax, lst in ((ax_e, e), (ax_f, f)):
+    if not lst:
+        ax.text(0.5, 0.5, "not in this configuration", ha="center", transform=ax.transAxes)
+ax_e.text(0.02, 0.02, "×: S0 with no floppy state in the sweep", transform=ax_e.transAxes, fontsize=7)
+
+fig.tight_layout()
+C.config_note(fig, sp)
+C.save(fig, sp["out"])
