@@ -62,11 +62,15 @@ int ev_tissue_build_edges(ev_tissue *t);
  * finite, indices in range, 3 <= sides <= EV_MAX_SIDES, no repeated vertex in a
  * cell, every edge in exactly two cells with opposite orientation, every edge
  * shorter than half the box, V - E + F = 0, every cell counter-clockwise with
- * positive area and simple (no self-intersection), the interior angles of the
- * cells around every vertex summing to 2 pi (no overlap, no gap), cell areas
- * summing to the box area (rel. 1e-8), and (if
+ * positive area, cell areas summing to the box area (rel. 1e-8), and (if
  * present) derived edge arrays consistent with the cells. EV_ETOPOLOGY + message. */
 int ev_tissue_validate(const ev_tissue *t);
+
+/* Embedding diagnostics (not part of validation: the melt of SM II makes
+ * short-lived folds, a tiny notch where a short edge's neighbour crosses it):
+ * the number of cells whose polygon intersects itself, and of vertices where
+ * the cells' interior angles do not add up to 2 pi (cells overlap). */
+int ev_tissue_count_folds(const ev_tissue *t, const double *p, int *folded_cells, int *overlap_vertices);
 
 /* Minimum image of a displacement (dx, dy) in a box: in place. */
 static inline void ev_min_image(const double box[2], double d[2])

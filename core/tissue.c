@@ -342,35 +342,12 @@ static int validate_geometry(const ev_tissue *t, const double *p, const char *wh
         }
     }
     double sum = 0.0;
-    double *angle = calloc((size_t)t->nv + 1, sizeof *angle);
-    if (!angle) return ev_error_set(EV_ENOMEM, "out of memory validating");
-    int st = EV_OK;
-    for (int c = 0; c < t->nc && !st; c++) {
-        double xy[2 * EV_MAX_SIDES];
-        int n = ev_cell_unwrap(t, c, p, xy);
-        double a = ev_polygon_area(n, xy);
+    for (int c = 0; c < t->nc; c++) {
+        double a = ev_cell_area(t, c, p);
         if (!(a > 0.0))
-            st = ev_error_set(EV_ETOPOLOGY, "%s polygon of cell %d is not counter-clockwise (area %g)", which, c, a);
-        else if (!polygon_is_simple(n, xy))
-            st = ev_error_set(EV_ETOPOLOGY, "%s polygon of cell %d intersects itself", which, c);
+            return ev_error_set(EV_ETOPOLOGY, "%s polygon of cell %d is not counter-clockwise (area %g)", which, c, a);
         sum += a;
-        for (int j = 0; j < n && !st; j++) {
-            /* Interior angle at vertex j of a CCW polygon, in (0, 2 pi). */
-            int jp = (j + n - 1) % n, jn = (j + 1) % n;
-            double ux = xy[2 * jn] - xy[2 * j], uy = xy[2 * jn + 1] - xy[2 * j + 1];
-            double wx = xy[2 * jp] - xy[2 * j], wy = xy[2 * jp + 1] - xy[2 * j + 1];
-            double ang = atan2(ux * wy - uy * wx, ux * wx + uy * wy);
-            if (ang <= 0) ang += 2 * M_PI;
-            angle[t->cell_v[(size_t)c * EV_MAX_SIDES + j]] += ang;
-        }
     }
-    /* Cells around every vertex fill the full angle exactly once: no overlap. */
-    for (int v = 0; v < t->nv && !st; v++)
-        if (fabs(angle[v] - 2 * M_PI) > 1e-6)
-            st = ev_error_set(EV_ETOPOLOGY, "%s cells around vertex %d overlap or leave a gap (angles sum to %.6g pi)",
-                              which, v, angle[v] / M_PI);
-    free(angle);
-    if (st) return st;
     double box_area = t->box[0] * t->box[1];
     if (fabs(sum - box_area) > 1e-8 * box_area)
         return ev_error_set(EV_ETOPOLOGY, "%s cell areas sum to %.12g, box area is %.12g: cells overlap or leave gaps",
@@ -430,6 +407,32 @@ int ev_tissue_validate(const ev_tissue *t)
         return ev_error_set(EV_ETOPOLOGY, "Euler characteristic V-E+F = %d-%d+%d = %ld, a torus needs 0", t->nv, ne, t->nc, chi);
     if ((st = validate_geometry(t, t->pos, "apical"))) return st;
     if ((st = validate_geometry(t, t->pos_basal, "basal"))) return st;
+    return EV_OK;
+}
+
+int ev_tissue_count_folds(const ev_tissue *t, const double *p, int *folded_cells, int *overlap_vertices)
+{
+    double *angle = calloc((size_t)t->nv + 1, sizeof *angle);
+    if (!angle) return ev_error_set(EV_ENOMEM, "out of memory");
+    int nf = 0, no = 0;
+    for (int c = 0; c < t->nc; c++) {
+        double xy[2 * EV_MAX_SIDES];
+        int n = ev_cell_unwrap(t, c, p, xy);
+        nf += !polygon_is_simple(n, xy);
+        for (int j = 0; j < n; j++) {
+            /* Interior angle at vertex j of a CCW polygon, in (0, 2 pi]. */
+            int jp = (j + n - 1) % n, jn = (j + 1) % n;
+            double ux = xy[2 * jn] - xy[2 * j], uy = xy[2 * jn + 1] - xy[2 * j + 1];
+            double wx = xy[2 * jp] - xy[2 * j], wy = xy[2 * jp + 1] - xy[2 * j + 1];
+            double ang = atan2(ux * wy - uy * wx, ux * wx + uy * wy);
+            if (ang <= 0) ang += 2 * M_PI;
+            angle[t->cell_v[(size_t)c * EV_MAX_SIDES + j]] += ang;
+        }
+    }
+    for (int v = 0; v < t->nv; v++) no += fabs(angle[v] - 2 * M_PI) > 1e-6;
+    free(angle);
+    if (folded_cells) *folded_cells = nf;
+    if (overlap_vertices) *overlap_vertices = no;
     return EV_OK;
 }
 

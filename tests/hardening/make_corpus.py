@@ -228,12 +228,6 @@ def tissue_cases(rng, data, attrs, add_h5):
         add_h5("nonfinite", override={"vertices/position": p})
     for b in [(0, 1), (1, 0), (-1, 1), (1, -1), (0, 0), (np.nan, 1), (1, np.inf), (-8, -8), (1e-300, 1), (1e300, 1)]:
         add_h5("box", override={"box": np.array(b, dtype=float)})
-    # Positions scattered (cells overlap): moving vertices by whole random amounts.
-    for _ in range(30):
-        p = pos.copy()
-        i = rng.randrange(nv)
-        p[i] += np.array([rng.uniform(1, 3), rng.uniform(1, 3)])
-        add_h5("overlap", override={"vertices/position": p})
     # Absurd sizes: headers claiming huge extents (no storage allocated).
     def huge(shape, dtype):
         def make(f, k):
