@@ -101,6 +101,26 @@ static hid_t make_fcpl(void)
     return fcpl;
 }
 
+/* Create the temporary file "<prefix>XXXXXX" (prefix = folder + name stem)
+ * with mkstemp; out->tmp receives its path. */
+static int make_temp(ev_h5out *out, const char *prefix, const char *what)
+{
+    size_t len = strlen(prefix) + 8;
+    out->tmp = malloc(len);
+    if (!out->tmp) return ev_error_set(EV_ENOMEM, "out of memory");
+    snprintf(out->tmp, len, "%sXXXXXX", prefix);
+    int fd = mkstemp(out->tmp);
+    if (fd < 0) {
+        int e = errno;
+        free(out->tmp);
+        out->tmp = NULL;
+        return ev_error_set(EV_EIO, "cannot create a temporary file %s: %s", what, strerror(e));
+    }
+    close(fd);
+    if (strlen(out->tmp) < sizeof ev_pending_tmp) strcpy(ev_pending_tmp, out->tmp);
+    return EV_OK;
+}
+
 int ev_h5out_open(const char *path, ev_h5out **outp)
 {
     ev_h5_init();
@@ -108,86 +128,64 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
     ev_h5out *out = calloc(1, sizeof *out);
     if (!out) return ev_error_set(EV_ENOMEM, "out of memory");
     out->file = H5I_INVALID_HID;
+    int st = EV_OK;
+    char *prefix = NULL, *what = NULL;
     hid_t fcpl = make_fcpl(), fapl = H5Pcreate(H5P_FILE_ACCESS);
-    if (fcpl < 0 || fapl < 0) goto fail_h5;
+    if (fcpl < 0 || fapl < 0) {
+        st = ev_error_set(EV_EIO, "cannot create HDF5 output '%s'", path);
+        goto done;
+    }
     H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
     /* 1.10 format: checksummed superblock, object headers and chunk indexes,
      * so that damaged files are refused instead of misread. */
     H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
     if (strcmp(path, "-") == 0) {
-        /* Standard output: build the file under a temporary name in TMPDIR,
-         * copied to stdout and removed on commit. (An in-memory image taken
-         * with H5Fget_file_image from a 1.10-format file still open for
-         * writing carries an inconsistent superblock.) */
+        /* Standard output: built under a temporary name in TMPDIR, copied to
+         * stdout and removed on commit. (An in-memory image taken with
+         * H5Fget_file_image from a 1.10-format file still open for writing
+         * carries an inconsistent superblock.) */
         const char *dir = getenv("TMPDIR");
         if (!dir || !*dir) dir = "/tmp";
-        size_t len = strlen(dir) + 32;
-        out->tmp = malloc(len);
-        if (!out->tmp) {
-            H5Pclose(fcpl);
-            H5Pclose(fapl);
-            ev_h5out_abort(out);
-            return ev_error_set(EV_ENOMEM, "out of memory");
+        prefix = malloc(strlen(dir) + 32);
+        what = malloc(strlen(dir) + 64);
+        if (prefix && what) {
+            sprintf(prefix, "%s/epivae-stdout.", dir);
+            sprintf(what, "in %s for standard output", dir);
         }
-        snprintf(out->tmp, len, "%s/epivae-stdout.XXXXXX", dir);
-        int fd = mkstemp(out->tmp);
-        if (fd < 0) {
-            int e = errno;
-            free(out->tmp);
-            out->tmp = NULL;
-            H5Pclose(fcpl);
-            H5Pclose(fapl);
-            ev_h5out_abort(out);
-            return ev_error_set(EV_EIO, "cannot create a temporary file in %s for standard output: %s", dir, strerror(e));
-        }
-        close(fd);
-        if (strlen(out->tmp) < sizeof ev_pending_tmp) strcpy(ev_pending_tmp, out->tmp);
-        out->file = H5Fcreate(out->tmp, H5F_ACC_TRUNC, fcpl, fapl);
-        if (out->file < 0) goto fail_h5;
     } else {
-        out->target = strdup(path);
         const char *slash = strrchr(path, '/');
         size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
         const char *base = slash ? slash + 1 : path;
         if (*base == '\0') {
-            H5Pclose(fcpl);
-            H5Pclose(fapl);
-            ev_h5out_abort(out);
-            return ev_error_set(EV_EINVAL, "output path '%s' names a folder", path);
+            st = ev_error_set(EV_EINVAL, "output path '%s' names a folder", path);
+            goto done;
         }
-        size_t len = dirlen + strlen(base) + 32;
-        out->tmp = malloc(len);
-        if (!out->target || !out->tmp) {
-            H5Pclose(fcpl);
-            H5Pclose(fapl);
-            ev_h5out_abort(out);
-            return ev_error_set(EV_ENOMEM, "out of memory");
+        out->target = strdup(path);
+        prefix = malloc(strlen(path) + 16);
+        what = malloc(strlen(path) + 16);
+        if (prefix && what) {
+            sprintf(prefix, "%.*s.%s.tmp.", (int)dirlen, path, base);
+            sprintf(what, "beside '%s'", path);
         }
-        snprintf(out->tmp, len, "%.*s.%s.tmp.XXXXXX", (int)dirlen, path, base);
-        int fd = mkstemp(out->tmp);
-        if (fd < 0) {
-            int e = errno;
-            free(out->tmp);
-            out->tmp = NULL;
-            H5Pclose(fcpl);
-            H5Pclose(fapl);
-            ev_h5out_abort(out);
-            return ev_error_set(EV_EIO, "cannot create a file beside '%s': %s", path, strerror(e));
-        }
-        close(fd);
-        if (strlen(out->tmp) < sizeof ev_pending_tmp) strcpy(ev_pending_tmp, out->tmp);
-        out->file = H5Fcreate(out->tmp, H5F_ACC_TRUNC, fcpl, fapl);
-        if (out->file < 0) goto fail_h5;
+        if (!out->target) st = ev_error_set(EV_ENOMEM, "out of memory");
     }
-    H5Pclose(fcpl);
-    H5Pclose(fapl);
-    *outp = out;
-    return EV_OK;
-fail_h5:
+    if (!st && (!prefix || !what)) st = ev_error_set(EV_ENOMEM, "out of memory");
+    if (!st) st = make_temp(out, prefix, what);
+    if (!st) {
+        out->file = H5Fcreate(out->tmp, H5F_ACC_TRUNC, fcpl, fapl);
+        if (out->file < 0) st = ev_error_set(EV_EIO, "cannot create HDF5 output '%s'", path);
+    }
+done:
+    free(prefix);
+    free(what);
     if (fcpl >= 0) H5Pclose(fcpl);
     if (fapl >= 0) H5Pclose(fapl);
-    ev_h5out_abort(out);
-    return ev_error_set(EV_EIO, "cannot create HDF5 output '%s'", path);
+    if (st) {
+        ev_h5out_abort(out);
+        return st;
+    }
+    *outp = out;
+    return EV_OK;
 }
 
 static void out_free(ev_h5out *out)
