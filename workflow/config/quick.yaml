@@ -32,13 +32,13 @@ threshold: 1.0e-6                  # analysis: compatible when |<p> - p0| < thre
 p0_sweep: {range: "3.4:4.4:51", refine: 2.0e-3}
 
 # ---- projected xi sweeps (Fig. 2c, S2d, rigidity diagrams)
-xi_sweep: {range: "0.2:2.6:25", refine: 5.0e-3}
+xi_sweep: {range: "0.2:2.6:13", refine: 2.0e-2}
 # Rigidity diagrams: S0 values of the xi sweeps, per tissue and gamma (keys are gamma values).
 diagram:
   hex:    {"0": [5.70, 5.75, 5.85, 6.0], "0.5": [5.6, 5.7, 5.85], "-0.5": [5.87, 5.95, 6.1]}
-  d0.437: {"0": [5.85, 5.95, 6.1], "0.5": [5.8, 5.9, 6.0], "-0.5": [6.0, 6.1, 6.2]}
-  d0.493: {"0": [6.05, 6.15, 6.3]}
-  d0.213: {"0": [5.85, 5.95, 6.1]}
+  d0.437: {"0": [5.9, 6.1], "0.5": [5.8, 6.0], "-0.5": [6.05, 6.2]}
+  d0.493: {"0": [6.15, 6.3]}
+  d0.213: {"0": [5.9, 6.1]}
 fig2c: {gamma: 0.5, S0: [5.5, 5.729, 5.8]}      # d0.437 (Fig. 2c) and hex (Fig. S2d)
 
 # ---- Fig. 1 / 2(a,b): 3D VAE xi sweeps, snapshots
@@ -63,7 +63,7 @@ meanfield:
 figS3: {tissue: d0.437, xi: 0.93, S0_compatible: 6.0, S0_incompatible: 5.6}
 figS4: {tissue: hexs, S0: 5.85, gamma: 0, xi_sweep: "0.3:2.3:41",
         panels: [{kh: 1, h0: 1.25}, {kh: 0, h0: 1.0}, {kh: 1, h0: 0.9}]}
-figS5: {tissue: d0.437, xi: 0.93, S0: 6.0, gamma: 0, kP: 1.0, L0: "3.4:4.4:21"}
+figS5: {tissue: d0.437, xi: 0.93, S0: 6.0, gamma: 0, kP: 1.0, L0: "3.4:4.2:17"}   # L0 >= 4.3 does not converge (docs/workflow.md)
 
 # ---- ParaView export (tools/epivae-xdmf)
 xdmf: {every: 4}

@@ -32,7 +32,7 @@ for j, p in enumerate(sp["a"]):
     if j == 0:
         ax.set_ylabel("W / N")
         ax.legend(fontsize=7, loc="upper center")
-    ax.set_title(f"(a) γ = {p['gamma']:g}, S0 = {p['S0']:g}", fontsize=9)
+    ax.set_title(f"(a) γ = {p['gamma']:g}, S0 = {p['S0']:g}".replace("-", "−"), fontsize=9)
 
 # ---- (b)
 ax = fig.add_subplot(gs[1, :half])
@@ -44,15 +44,17 @@ if w:
                 label=f"|Ξ−| = ξ* − ξ−: β = {mf.get('Xi_minus_beta', np.nan):.3f}")
     ax.errorbar(T, np.abs(w["Xi_plus"]), yerr=w["Xi_plus_err"], fmt="s", color="#d62728", mfc="white",
                 label=f"Ξ+ = ξ+ − ξ*: β = {mf.get('Xi_plus_beta', np.nan):.3f}")
-    if "Xi_half" in w:
-        ax.plot(T, w["Xi_half"], "^", color="k", ms=4,
-                label=f"(ξ+ − ξ−)/2: β = {mf.get('Xi_half_beta', np.nan):.3f}, a = {mf.get('Xi_half_a', np.nan):.3f}")
+    hw = w["Xi_half"] if "Xi_half" in w else 0.5 * (np.abs(w["Xi_minus"]) + np.abs(w["Xi_plus"]))
+    lab = "(ξ+ − ξ−)/2"
+    if C.finite(mf.get("Xi_half_beta")):
+        lab += f": β = {mf['Xi_half_beta']:.3f}, a = {mf['Xi_half_a']:.3f}"
+    ax.plot(T, hw, "^", color="k", ms=4, label=lab)
     tt = np.geomspace(T.min() / 1.5, T.max() * 1.5, 50)
     ax.loglog(tt, C.WINDOW_A * np.sqrt(tt), "k--", lw=1,
               label=f"3^(2/3) 2^(−5/6) T^(1/2) ({C.WINDOW_A:.4f} T^(1/2))")
     ax.set_xscale("log")
     ax.set_yscale("log")
-ax.set_xlabel("T = S0 − S0*")
+ax.set_xlabel("T = S0 − S0*(q6)")
 ax.set_ylabel("|Ξ±|")
 ax.legend(fontsize=7, loc="upper left")
 ax.set_title("(b) reentrant transition points, hexagonal lattice, γ = 0", fontsize=9)
@@ -61,7 +63,7 @@ ax.set_title("(b) reentrant transition points, hexagonal lattice, γ = 0", fonts
 ax = fig.add_subplot(gs[1, half:])
 st = C.steps(sp["c"]["analysis"])
 ok = st["converged"] > 0
-ax.plot(st["control"][ok], st["xi"][ok], "o-", color="#ff7f0e", ms=3.5, lw=0.8, label="free-box equilibrium")
+ax.plot(st["control"][ok], st["xi"][ok], "o", color="#ff7f0e", ms=3.5, label="free-box equilibrium")
 if (~ok).any():
     ax.plot(st["control"][~ok], st["xi"][~ok], "x", color="m", label="not converged")
 S0 = sp["c"]["S0"]

@@ -22,7 +22,8 @@ for ax, p, let in zip(axes[0], pn, "abcdef"):
     if p["kh"] > 0:
         xi0 = p["h0"] ** -1.5
         ax.axvline(xi0, color="0.5", ls=":", lw=0.8)
-        ax.text(xi0, ax.get_ylim()[1], f" h = h0 (ξ = {xi0:.2f})", fontsize=7, va="top", color="0.35")
+        ax.text(xi0, 0.97, f" h = h0 (ξ = {xi0:.2f})", fontsize=7, va="top", color="0.35",
+                transform=ax.get_xaxis_transform())
     e = s["energy_cell"][ok]
     lo, hi = np.nanmin(e), np.nanpercentile(e, 50)
     ax.set_ylim(lo - 0.15 * (hi - lo) - 1e-3, hi + 0.4 * (hi - lo) + 1e-3)
@@ -30,7 +31,7 @@ for ax, p, let in zip(axes[0], pn, "abcdef"):
     ax.set_ylabel("W / N")
     ttl = f"({let}) kh = {p['kh']:g}, h0 = {p['h0']:g}" if p["kh"] > 0 else f"({let}) kh = 0 (no height penalty)"
     ax.set_title(ttl, fontsize=9)
-axes[0][0].legend(fontsize=7, loc="upper center")
+axes[0][len(pn) // 2].legend(fontsize=7, loc="upper center")
 fig.suptitle(f"Energy with a cell-height penalty, hexagonal lattice, S0 = {sp['S0']:g}, γ = {sp['gamma']:g}",
              fontsize=10)
 fig.tight_layout()
