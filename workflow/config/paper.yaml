@@ -12,6 +12,7 @@ bin: build
 results: results/paper
 figures: figures
 python: /usr/bin/python3
+rerun_on_tool_change: false   # a rebuilt tool does not redo hours of sweeps (use --forcerun / delete files)
 
 tissues:
   d0.493: {preset: d0.493, nx: 32, ny: 32, seed: 1}
@@ -59,7 +60,7 @@ meanfield:
 figS3: {tissue: d0.437, xi: 0.93, S0_compatible: 6.0, S0_incompatible: 5.6}
 figS4: {tissue: hex, S0: 5.85, gamma: 0, xi_sweep: "0.3:2.3:101",
         panels: [{kh: 1, h0: 1.25}, {kh: 0, h0: 1.0}, {kh: 1, h0: 0.9}]}
-figS5: {tissue: d0.437, xi: 0.93, S0: 6.0, gamma: 0, kP: 1.0, L0: "3.4:4.4:41"}
+figS5: {tissue: d0.437, xi: 0.93, S0: 6.0, gamma: 0, kP: 1.0, L0: "3.4:4.2:41"}   # L0 >= 4.25 did not converge (quick)
 
 xdmf: {every: 2}
 

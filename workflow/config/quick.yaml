@@ -11,6 +11,7 @@ bin: build                    # meson build folder, relative to the repository r
 results: results/quick        # intermediate HDF5 files (relative to the working directory)
 figures: figures              # PNG + PDF + values.md
 python: /usr/bin/python3      # Debian's python3 (h5py, numpy, matplotlib)
+rerun_on_tool_change: true    # a rebuilt tool (newer binary) redoes what it made
 
 # ---- tissues (epivae-generate). preset + overrides; d levels of SM II.
 tissues:

@@ -188,7 +188,7 @@ def diagram(ax, groups, colors, label_fn, title):
         q = a.get("q_star")
         g = grp["gamma"]
         if finite(q):
-            ax.plot(xx, boundary(xx, q, g), "-", color=col, lw=1.2, label=label_fn(grp, a))
+            ax.plot(xx, boundary(xx, q, g), "-", color=col, lw=1.2, label=label_fn(grp, a).replace("-", "−"))
             ax.plot([xi_star(q)], [s0_star(q, g)], "o", mfc="white", mec=col, ms=8, mew=1.5)
         pts = window_points(grp["sweeps"])
         for p in pts:
@@ -197,11 +197,25 @@ def diagram(ax, groups, colors, label_fn, title):
                             xerr=[p["xi_minus_err"], p["xi_plus_err"]], fmt="o", color=col, ms=4)
                 drawn = True
             else:
-                ax.plot([xi_star(q) if finite(q) else 1.0], [p["S0"]], "x", color=col, ms=5)
-    ax.set_xscale("log")
+                ax.plot([xi_star(q) if finite(q) else 1.0], [p["S0"]], "x", color=col, ms=7, mew=1.5)
+    log_xi_axis(ax)
     ax.set_xlim(0.2, 3.0)
     ax.set_xlabel("ξ")
     ax.set_ylabel("S0")
+    s0s = [p["S0"] for grp in groups for p in grp["sweeps"]]
+    crit = [s0_star(analysis(grp["p0"])["q_star"], grp["gamma"]) for grp in groups
+            if finite(analysis(grp["p0"]).get("q_star"))]
+    if s0s or crit:
+        ax.set_ylim(min(s0s + crit) - 0.12, max(s0s + crit) + 0.45)
     ax.set_title(title, fontsize=10)
     ax.legend(fontsize=7, loc="upper center")
     return drawn
+
+
+def log_xi_axis(ax):
+    """A logarithmic xi axis with plain tick labels (0.2, 0.5, 1, 2)."""
+    ax.set_xscale("log")
+    ticks = [0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3]
+    ax.set_xticks(ticks)
+    ax.set_xticklabels([f"{t:g}" for t in ticks])
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())

@@ -12,7 +12,7 @@ import common as C
 sp = C.spec()
 rows = sp["rows"]
 xis = sp["xi"]
-fig = C.plt.figure(figsize=(3.6 * len(xis), 3.5 * len(rows)))
+fig = C.plt.figure(figsize=(3.6 * len(xis), 3.0 * len(rows)))
 
 
 def patch(polys, box, frac):
@@ -66,16 +66,18 @@ for i, row in enumerate(rows):
         lo, hi = allp.min(axis=0), allp.max(axis=0)
         lo[2], hi[2] = 0, max(H, 1e-3)
         span = hi - lo
+        # scale bar: the absolute unit length V0^(1/3) = s in renormalized units, along x, in front
+        y0 = lo[1] - 0.12 * span[1]
+        lo[1] = y0 - 0.08 * span[1]
+        span = hi - lo
         ax.set_xlim(lo[0], hi[0])
         ax.set_ylim(lo[1], hi[1])
         ax.set_zlim(0, hi[2])
-        ax.set_box_aspect(span)
+        ax.set_box_aspect(span, zoom=1.2)
         ax.view_init(elev=28, azim=-60)
         ax.set_axis_off()
-        # scale bar: the absolute unit length V0^(1/3) = s in renormalized units, along x
-        y0 = lo[1] - 0.15 * span[1]
         ax.plot([lo[0], lo[0] + s], [y0, y0], [0, 0], color="k", lw=2.5)
-        ax.text(lo[0] + s / 2, y0 - 0.05 * span[1], 0, "V0^(1/3)", fontsize=7, ha="center", va="top")
+        ax.text(lo[0] + s / 2, y0 - 0.04 * span[1], 0, r"$V_0^{1/3}$", fontsize=8, ha="center", va="top")
         rr = np.argmin(np.abs(st["xi"] - sw["xi"][r]))
         comp = st["compatible"][rr] > 0
         ax.set_title(f"{row['label']} ({row['name']}), S0 = {row['S0']:g}\n"

@@ -28,8 +28,8 @@ for ax, s in zip(axes[0], sw):
     ax.plot(st["xi"][comp], st["mean_p"][comp], "o", ms=3.5, color="k", label="⟨p⟩, compatible")
     if (~ok).any():
         ax.plot(st["xi"][~ok], st["mean_p"][~ok], "x", color="m", ms=5, label="not converged")
-    ax.set_xscale("log")
-    ax.set_ylim(3.5, 4.15)
+    C.log_xi_axis(ax)
+    ax.set_ylim(3.55, 4.05)
     ax.set_xlabel("ξ")
     ttl = f"S0 = {s['S0']:g}"
     if int(a.get("n_windows", 0)) > 0:

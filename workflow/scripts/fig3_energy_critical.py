@@ -51,7 +51,7 @@ if w:
     ax.plot(T, hw, "^", color="k", ms=4, label=lab)
     tt = np.geomspace(T.min() / 1.5, T.max() * 1.5, 50)
     ax.loglog(tt, C.WINDOW_A * np.sqrt(tt), "k--", lw=1,
-              label=f"3^(2/3) 2^(−5/6) T^(1/2) ({C.WINDOW_A:.4f} T^(1/2))")
+              label=rf"$3^{{2/3}}\,2^{{-5/6}}\,T^{{1/2}}$ = {C.WINDOW_A:.4f} $T^{{1/2}}$")
     ax.set_xscale("log")
     ax.set_yscale("log")
 ax.set_xlabel("T = S0 − S0*(q6)")
@@ -74,6 +74,7 @@ for r, lab in zip(sorted(roots), ("ξ− (Eq. 7, γ = 0)", "ξ+ (Eq. 7, γ = 0)"
     ax.axhline(r, color="0.5", ls="--", lw=0.8)
     ax.text(st["control"].max(), r, lab + " ", ha="right", va="bottom", fontsize=7, color="0.35")
 ax.axhline(C.xi_star(C.Q6), color="0.5", ls=":", lw=0.8)
+ax.text(st["control"].max(), C.xi_star(C.Q6), "ξ* = q6/4 ", ha="right", va="bottom", fontsize=7, color="0.35")
 ax.set_xlabel("γ")
 ax.set_ylabel("equilibrium ξ")
 ax.set_title(f"(c) hexagonal lattice, S0 = {S0:g}, kV = {sp['c']['kV']:g} (sweep in increasing γ)", fontsize=9)

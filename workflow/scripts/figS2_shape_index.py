@@ -23,12 +23,12 @@ for i, lv in enumerate(levels):
 # ---- (b) full range, (a) zoom, (c) deviation
 for lv, a, st, ok, col in data:
     lab = f"{lv['name']} (d = {a['d']:.3f})"
-    for ax in (ax_a, ax_b):
-        ax.plot(st["p0"][ok], st["mean_p"][ok], "o-", ms=2.5, lw=0.8, color=col, label=lab)
+    for ax, l2 in ((ax_a, f"{lab}: q_min = {a['q_min']:.3f}"), (ax_b, lab)):
+        ax.plot(st["p0"][ok], st["mean_p"][ok], "o-", ms=2.5, lw=0.8, color=col, label=l2)
         if (~ok).any():
             ax.plot(st["p0"][~ok], st["mean_p"][~ok], "x", color=col, ms=5)
     dev = np.maximum(st["dev_mean"][ok], 1e-16)
-    ax_c.semilogy(st["p0"][ok], dev, "o-", ms=2.5, lw=0.8, color=col, label=lab)
+    ax_c.semilogy(st["p0"][ok], dev, "o-", ms=2.5, lw=0.8, color=col, label=f"{lab}: q* = {a['q_star']:.3f}")
     dmax = np.maximum(st["dev_max"][ok], 1e-16)
     ax_c.semilogy(st["p0"][ok], dmax, ":", lw=0.8, color=col)
 
@@ -45,10 +45,7 @@ for _, a, _, _, col in data:
     if C.finite(a.get("q_min")):
         ax_a.annotate("", xy=(za[0], a["q_min"]), xytext=(za[0] + 0.06 * (za[1] - za[0]), a["q_min"]),
                       arrowprops=dict(arrowstyle="->", color="red", lw=1.4))
-        ax_a.text(za[0] + 0.07 * (za[1] - za[0]), a["q_min"], f"q_min = {a['q_min']:.3f}",
-                  color=col, va="center", fontsize=8)
-ax_a.axhline(C.Q6, color="0.5", lw=0.6, ls="--")
-ax_a.text(za[1], C.Q6, "q6 ", ha="right", va="bottom", fontsize=7, color="0.4")
+ax_a.legend(fontsize=7, loc="upper left")
 ax_a.set_title("(a) zoom at small p0; arrows: q_min", fontsize=10)
 
 x = np.linspace(p0min, p0max, 2)
@@ -67,13 +64,14 @@ for _, a, _, _, col in data:
     if C.finite(a.get("q_star")):
         ax_c.annotate("", xy=(a["q_star"], 3e-11), xytext=(a["q_star"], 3e-13),
                       arrowprops=dict(arrowstyle="<-", color="red", lw=1.4))
-        ax_c.text(a["q_star"], 5e-11, f"q* = {a['q_star']:.3f}", rotation=90, ha="center", va="bottom",
-                  color=col, fontsize=7)
-ax_c.axhline(sp.get("threshold", 1e-6) if "threshold" in sp else 1e-6, color="0.5", lw=0.6, ls="--")
-ax_c.text(p0max, 1.2e-6, "threshold", ha="right", va="bottom", fontsize=7, color="0.4")
+th = sp.get("threshold", 1e-6)
+ax_c.axhline(th, color="0.5", lw=0.6, ls="--")
+ax_c.text(0.99, th * 1.5, "threshold", ha="right", va="bottom", fontsize=7, color="0.4",
+          transform=ax_c.get_yaxis_transform())
+ax_c.legend(fontsize=7, loc="upper right")
 if qstars:
     ax_c.set_xlim(min(qstars) - 0.15, max(qstars) + 0.15)
-ax_c.set_ylim(ylo, 1)
+ax_c.set_ylim(ylo, 10)
 ax_c.set_title("(c) |⟨p⟩ − p0| (solid), max_k |p_k − p0| (dotted); arrows: q*", fontsize=10)
 for ax in (ax_a, ax_b, ax_c):
     ax.set_xlabel("p0")
@@ -93,7 +91,7 @@ if hx.get("xi"):
         xx = np.linspace(st["xi"].min(), st["xi"].max(), 300)
         ax_d.plot(xx, C.p0_of_xi(xx, s["S0"], g), "--", color=col, lw=0.8, alpha=0.8)
     ax_d.axhline(C.Q6, color="red", lw=1.2, label="q_min = q* = q6")
-    ax_d.set_xscale("log")
+    C.log_xi_axis(ax_d)
     ax_d.set_ylim(3.4, 4.3)
     ax_d.set_title(f"(d) hexagonal lattice ({hx['name']}), γ = {g:g}; dashed: p0(ξ)", fontsize=10)
     ax_d.legend(fontsize=7, loc="lower center")
@@ -116,7 +114,7 @@ if f:
 for ax, lst in ((ax_e, e), (ax_f, f)):
     if not lst:
         ax.text(0.5, 0.5, "not in this configuration", ha="center", transform=ax.transAxes)
-ax_e.text(0.02, 0.02, "×: S0 with no floppy state in the sweep", transform=ax_e.transAxes, fontsize=7)
+ax_e.text(0.02, 0.02, "floppy above each curve; ×: S0 with no floppy state", transform=ax_e.transAxes, fontsize=7)
 
 fig.tight_layout()
 C.config_note(fig, sp)

@@ -53,9 +53,9 @@ w("")
 # ---------------------------------------------------------------- disorder levels
 w("## Disorder levels (projected p0 sweeps, Fig. S1, S2)")
 w("")
-w("| sample | cells | d paper | d ours | q_min paper | q_min ours | q* paper | q* ours | q* bracket | "
+w("| sample | cells | d paper | d ours | q_min paper | q_min ours | q* paper | q* ours | q* bracket | q* extrapolated | "
   "ξ* paper, derived | ξ* ours | S0* paper, derived | S0* ours | unconverged steps |")
-w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 rows = list(sp["levels"])
 hexrow = sp.get("hex")
 for lv in rows + ([hexrow] if hexrow else []):
@@ -72,13 +72,15 @@ for lv in rows + ([hexrow] if hexrow else []):
     qs = a.get("q_star")
     br = (f"[{f(a.get('q_star_lower'), 5)}, {f(qs, 5)}]" if C.finite(qs) else "—")
     w(f"| {name} | {int(t['nc'])} | {f(P.get('d'), 3)} | {f(t['d'], 3)} | {f(P.get('q_min'), 3)} | "
-      f"{f(a.get('q_min'))} | {f(P.get('q_star'), 3)} | {f(qs)} | {br} | {xs_p} | "
+      f"{f(a.get('q_min'))} | {f(P.get('q_star'), 3)} | {f(qs)} | {br} | {f(a.get('q_star_extrap'), 5)} | {xs_p} | "
       f"{f(C.xi_star(qs)) if C.finite(qs) else '—'} | {s0_p} | "
       f"{f(C.s0_star(qs)) if C.finite(qs) else '—'} | {int(a.get('n_unconverged', 0))} |")
 w("")
 w(f"q6 = 2^(3/2) 3^(1/4) = {C.Q6:.6f} (paper: 3.722). q_min = the smallest ⟨p⟩ of the converged incompatible "
   "steps (at the lowest p0 swept); q* = the lowest p0 from which every cell matches p0 "
-  "(max_k |p_k − p0| below the threshold) up to the end of the sweep; bracket = [last step below, q*].")
+  "(max_k \\|p_k − p0\\| below the threshold) up to the end of the sweep; bracket = [last step below, q*]; "
+  "extrapolated = zero of the line through max_k \\|p_k − p0\\| of the two steps below q* (epivae-analyze "
+  "`q_star_extrap`, accurate where that deviation is linear, e.g. hexagons). ξ* and S0* use q*.")
 w("")
 
 # ---------------------------------------------------------------- rigidity diagrams
@@ -142,10 +144,10 @@ qty = [
     ("β from Ξ− = ξ* − ξ−", "1/2", lambda m: pm(m, "Xi_minus_beta")),
     ("β from Ξ+ = ξ+ − ξ*", "1/2", lambda m: pm(m, "Xi_plus_beta")),
     ("β from (ξ+ − ξ−)/2", "1/2", lambda m: pm(m, "Xi_half_beta")),
-    ("amplitude a of |Ξ| = a T^β: Ξ−", f"3^(2/3) 2^(−5/6) = {C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_minus_a")),
+    ("amplitude a of \\|Ξ\\| = a T^β: Ξ−", f"3^(2/3) 2^(−5/6) = {C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_minus_a")),
     ("amplitude a: Ξ+", f"{C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_plus_a")),
     ("amplitude a: (ξ+ − ξ−)/2", f"{C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_half_a")),
-    ("χ− |T| (T < 0)", f"−3^(1/4)/(4√2) = {C.CHI_MINUS_A:.4f}", lambda m: f(m.get("chi_minus_amplitude"))),
+    ("χ− \\|T\\| (T < 0)", f"−3^(1/4)/(4√2) = {C.CHI_MINUS_A:.4f}", lambda m: f(m.get("chi_minus_amplitude"))),
     ("χ+ T (T > 0)", f"−3^(1/4)/(8√2) = {C.CHI_PLUS_A:.4f}", lambda m: f(m.get("chi_plus_amplitude"))),
     ("χ−/χ+", "2", lambda m: f(m.get("chi_ratio"))),
     ("isotherm γ = −c Ξ³: c", f"2^(25/6) 3^(−19/12) = {C.ISOTHERM_C:.4f}", lambda m: pm(m, "isotherm_c")),
@@ -154,6 +156,11 @@ qty = [
 ]
 for name, paper, fn in qty:
     w(f"| {name} | {paper} | " + " | ".join(fn(m) for m in mfs) + " |")
+w("")
+w("The two branches Ξ− and Ξ+ separately carry the O(T) asymmetry of the expansion (the cubic term "
+  "a3 ∝ T), so their exponents straddle 1/2 over a finite T range; the half width (ξ+ − ξ−)/2 cancels it "
+  "(docs/analysis.md). The window rows are the same projected (kV → ∞) sweeps in both columns; the "
+  "susceptibility and isotherm come from the 3D free-box states at each kV.")
 w("")
 w(f"Hexagonal closed forms: ξ* = q6/4 = {C.xi_star(C.Q6):.6f}, S0* = 3·2^(−1/3) q6^(2/3) = {C.s0_star(C.Q6):.6f}.")
 w("")
