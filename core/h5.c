@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 void ev_h5_init(void)
@@ -132,6 +133,10 @@ int ev_h5out_open(const char *path, ev_h5out **outp)
             ev_h5out_abort(out);
             return ev_error_set(EV_EIO, "cannot create a file beside '%s': %s", path, strerror(e));
         }
+        /* mkstemp creates 0600; give the output the usual 0666 & ~umask */
+        mode_t um = umask(0);
+        umask(um);
+        fchmod(fd, 0666 & ~um);
         close(fd);
         if (strlen(out->tmp) < sizeof ev_pending_tmp) strcpy(ev_pending_tmp, out->tmp);
         out->file = H5Fcreate(out->tmp, H5F_ACC_TRUNC, fcpl, fapl);
