@@ -4,7 +4,6 @@ foreach name : ['test_ape_grad', 'test_t1', 'test_ou', 'test_integrate']
        env : test_env, suite : 'generator', timeout : 120)
 endforeach
 sh = find_program('sh')
-python3_debian = find_program('/usr/bin/python3', required : false)
 test('test_generate_tool', sh,
      args : [files('test_generate_tool.sh'), epivae_generate, files('h5cmp.py')],
      env : test_env, suite : 'generator', timeout : 300, is_parallel : false)
