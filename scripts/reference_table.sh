@@ -13,10 +13,10 @@ mkdir -p "$out"
 sweep() { # tissue -> sweep file
   local in=$1 name=$2 extra=${3:-}
   [ -f "$out/$name-p0sweep.h5" ] && return 0
-  "$B/relax3d/epivae-relax3d" "$in" --model projected --p0-sweep 3.6:4.2:121 --refine 1e-4 \
-    --threshold 1e-8 $extra -o "$out/$name-p0sweep.h5" --quiet
+  "$B/relax3d/epivae-relax3d" "$in" --model projected --p0-sweep 3.70:4.10:41 --refine 2.5e-3 \
+    --threshold 1e-8 --ftol 1e-10 --max-steps 300000 $extra -o "$out/$name-p0sweep.h5" --quiet
 }
-sweep "$top/data/tissue_hex.h5" hex "--perturb 1e-3 --seed 1"
+sweep "$top/data/tissue_hex.h5" hex "--perturb 1e-3"
 for d in 0.493 0.437 0.213; do sweep "$top/data/tissue_d$d.h5" "d$d"; done
 files=("$out"/hex-p0sweep.h5 "$out"/d0.493-p0sweep.h5 "$out"/d0.437-p0sweep.h5 "$out"/d0.213-p0sweep.h5)
 for s in $(seq 2 $((nseeds + 1))); do
