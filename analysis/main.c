@@ -752,7 +752,9 @@ int main(int argc, char **argv)
     gsl_set_error_handler_off();
     ev_h5_init();
     options o = {NULL, NULL, 0, 0, 0, EV_SWEEP_ANALYSIS_THRESHOLD, 50, -1, NAN, NAN, 0.1};
-    const char **files = malloc((size_t)argc * sizeof *files);
+    /* static: reachable (not a leak) when an option error exits from inside the loop */
+    static const char **files;
+    files = malloc((size_t)argc * sizeof *files);
     int nf = 0, nstdin = 0;
     if (!files) return EV_EXIT_INPUT;
     for (int i = 1; i < argc; i++) {

@@ -143,7 +143,9 @@ int main(int argc, char **argv)
     int control = -1, nsweeps = 0, method = EV_MIN_FIRE;
     const char *output = NULL, *sweep_opt = NULL;
     /* getopt permutes argv: keep the command line as given for provenance */
-    char **cmd = malloc(((size_t)argc + 1) * sizeof *cmd);
+    /* static: reachable (not a leak) when an option error or --help exits early */
+    static char **cmd;
+    cmd = malloc(((size_t)argc + 1) * sizeof *cmd);
     if (!cmd) {
         fprintf(stderr, "%s: out of memory\n", prog);
         return EV_EXIT_INPUT;

@@ -5,6 +5,7 @@
 set -u
 GEN=$(readlink -f "$1") RELAX=$(readlink -f "$2") ANA=$(readlink -f "$3")
 command -v valgrind >/dev/null 2>&1 || { echo "valgrind not installed: skipped"; exit 77; }
+[ "${EPIVAE_SANITIZE:-0}" = 1 ] && { echo "sanitizer build: valgrind does not run ASan binaries: skipped"; exit 77; }
 dir=$(mktemp -d /tmp/ev_vg_XXXXXX)
 trap 'rm -rf "$dir"' EXIT
 vg="valgrind --tool=memcheck --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect,possible --show-leak-kinds=definite,indirect,possible --track-origins=yes -q"
