@@ -10,3 +10,6 @@ test('faults', find_program('sh'),
 test('valgrind_pipeline', find_program('sh'),
   args : [files('test_valgrind.sh'), epivae_generate, relax3d_exe, epivae_analyze],
   env : test_env, suite : 'hardening', timeout : 600)
+test('tools_corpus', find_program('sh'),
+  args : [files('tools_corpus.sh'), write_sample, files('make_corpus.py'), relax3d_exe, epivae_analyze],
+  env : test_env, suite : 'hardening', timeout : 1800)
