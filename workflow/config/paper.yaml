@@ -15,9 +15,11 @@ python: /usr/bin/python3
 rerun_on_tool_change: false   # a rebuilt tool does not redo hours of sweeps (use --forcerun / delete files)
 
 tissues:
-  d0.493: {preset: d0.493, nx: 32, ny: 32, seed: 1}
-  d0.437: {preset: d0.437, nx: 32, ny: 32, seed: 1}
-  d0.213: {preset: d0.213, nx: 32, ny: 32, seed: 1}
+  # The reference samples of data/ (data/README.md): the quench rate and seed that --target-d found,
+  # which reproduce those files' datasets without the search.
+  d0.493: {preset: d0.493, nx: 32, ny: 32, t1_tension: negate, quench_rate: 0.37433827972510686, quench_seed: 3000010}
+  d0.437: {preset: d0.437, nx: 32, ny: 32, quench_rate: 0.342340436398248, quench_seed: 8000025}
+  d0.213: {preset: d0.213, nx: 32, ny: 32, quench_rate: 0.0017360490017612157, quench_seed: 8000025}
   hex:    {preset: hex, nx: 32, ny: 32}
 levels: [d0.493, d0.437, d0.213]
 ordered: hex
