@@ -507,26 +507,26 @@ int ev_h5_attr_read_string(hid_t loc, const char *name, char *value, size_t size
     return st;
 }
 
-int ev_h5_attr_read_double(hid_t loc, const char *name, double *value)
+/* Read a scalar numeric attribute converted to mem_type. */
+static int attr_read_number(hid_t loc, const char *name, H5T_class_t cls, hid_t mem_type, void *value)
 {
     hid_t type;
-    hid_t a = attr_open(loc, name, H5T_FLOAT, &type);
+    hid_t a = attr_open(loc, name, cls, &type);
     if (a < 0) return EV_EFORMAT;
-    int st = H5Aread(a, H5T_NATIVE_DOUBLE, value) < 0 ? ev_error_set(EV_EFORMAT, "cannot read attribute %s", name) : EV_OK;
+    int st = H5Aread(a, mem_type, value) < 0 ? ev_error_set(EV_EFORMAT, "cannot read attribute %s", name) : EV_OK;
     H5Tclose(type);
     H5Aclose(a);
     return st;
 }
 
+int ev_h5_attr_read_double(hid_t loc, const char *name, double *value)
+{
+    return attr_read_number(loc, name, H5T_FLOAT, H5T_NATIVE_DOUBLE, value);
+}
+
 int ev_h5_attr_read_int(hid_t loc, const char *name, int64_t *value)
 {
-    hid_t type;
-    hid_t a = attr_open(loc, name, H5T_INTEGER, &type);
-    if (a < 0) return EV_EFORMAT;
-    int st = H5Aread(a, H5T_NATIVE_INT64, value) < 0 ? ev_error_set(EV_EFORMAT, "cannot read attribute %s", name) : EV_OK;
-    H5Tclose(type);
-    H5Aclose(a);
-    return st;
+    return attr_read_number(loc, name, H5T_INTEGER, H5T_NATIVE_INT64, value);
 }
 
 int ev_h5_write_provenance(hid_t file, const char *schema, int version, const char *producer, int argc, char **argv)

@@ -10,6 +10,21 @@
 static inline int use_general(const ev_vae_params *p) { return p->asymmetric || p->general; }
 
 /* Closed-form symmetric prisms over the edge workspace. */
+/* Common tail of both energy paths: the optional height penalty
+ * sum_k kh (h - h0)^2 and the outputs dW/dh and the virial. */
+static double finish_energy(const ev_vae_params *p, const ev_tissue *t, double h, double W, double gh, double vir,
+                            double *g_h, double *virial)
+{
+    if (p->kh != 0.0) {
+        double dh = h - p->h0;
+        W += t->nc * p->kh * dh * dh;
+        gh += 2.0 * t->nc * p->kh * dh;
+    }
+    if (g_h) *g_h = gh;
+    if (virial) *virial = vir;
+    return W;
+}
+
 static double energy_edges(const ev_vae_params *p, const ev_tissue *t, const double *pos, double h, double *g_pos,
                            double *g_h, double *virial, ev_prism_ws *ws)
 {
@@ -42,14 +57,7 @@ static double energy_edges(const ev_vae_params *p, const ev_tissue *t, const dou
         }
     }
     if (g_pos) ev_prism_scatter_perimeter(t, ws, g_pos);
-    if (p->kh != 0.0) {
-        double dh = h - p->h0;
-        W += t->nc * p->kh * dh * dh;
-        gh += 2.0 * t->nc * p->kh * dh;
-    }
-    if (g_h) *g_h = gh;
-    if (virial) *virial = vir;
-    return W;
+    return finish_energy(p, t, h, W, gh, vir, g_h, virial);
 }
 
 double ev_vae_energy_ws(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
@@ -135,14 +143,7 @@ double ev_vae_energy(const ev_vae_params *p, const ev_tissue *t, const double *p
             }
         }
     }
-    if (p->kh != 0.0) {
-        double dh = h - p->h0;
-        W += t->nc * p->kh * dh * dh;
-        gh += 2.0 * t->nc * p->kh * dh;
-    }
-    if (g_h) *g_h = gh;
-    if (virial) *virial = vir;
-    return W;
+    return finish_energy(p, t, h, W, gh, vir, g_h, virial);
 }
 
 void ev_vae_cells(const ev_vae_params *p, const ev_tissue *t, const double *pos, const double *basal, double h,
