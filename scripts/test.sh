@@ -14,7 +14,7 @@ if [ "${EPIVAE_SANITIZE:-0}" = 1 ]; then
   opts=(-Db_sanitize=address,undefined -Db_lundef=false)
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
-  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$top/tests/lsan.supp}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$top/tests/lsan.supp:print_suppressions=0}
 fi
 if [ ! -f "$build/build.ninja" ]; then
   meson setup "$build" "${opts[@]}" >/dev/null || { echo "meson setup failed"; echo "0 passed, 1 failed"; exit 1; }
