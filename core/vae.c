@@ -10,6 +10,25 @@
 static inline int use_general(const ev_vae_params *p) { return p->asymmetric || p->general; }
 
 /* Closed-form symmetric prisms over the edge workspace. */
+/* One symmetric prism of in-plane area A, perimeter P and height h: returns
+ * its energy kV (V-1)^2 + (S-S0)^2 - gamma/2 A_l [+ kP (P-L0)^2]; when grad,
+ * sets cA = dW/dA and cP = dW/dP and adds dW/dh to *gh and the virial term
+ * 2A cA + P cP to *vir. */
+static double prism_cell(const ev_vae_params *p, double A, double P, double h, int grad, double *cA, double *cP,
+                         double *gh, double *vir)
+{
+    double V = A * h, S = 2.0 * A + P * h, L = P * h;
+    double dV = V - 1.0, dS = S - p->S0, dP = P - p->L0;
+    double W = p->kV * dV * dV + dS * dS - 0.5 * p->gamma * L + (p->kP != 0.0 ? p->kP * dP * dP : 0.0);
+    if (!grad) return W;
+    double cV = 2.0 * p->kV * dV, cS = 2.0 * dS;
+    *cA = cV * h + 2.0 * cS;
+    *cP = cS * h - 0.5 * p->gamma * h + (p->kP != 0.0 ? 2.0 * p->kP * dP : 0.0);
+    *gh += cV * A + cS * P - 0.5 * p->gamma * P;
+    *vir += *cA * 2.0 * A + *cP * P;
+    return W;
+}
+
 /* Common tail of both energy paths: the optional height penalty
  * sum_k kh (h - h0)^2 and the outputs dW/dh and the virial. */
 static double finish_energy(const ev_vae_params *p, const ev_tissue *t, double h, double W, double gh, double vir,
@@ -36,15 +55,9 @@ static double energy_edges(const ev_vae_params *p, const ev_tissue *t, const dou
         double P;
         int n = ev_prism_cell_from_edges(t, c, ws, a, &P);
         double A = ev_polygon_area(n, a);
-        double V = A * h, S = 2.0 * A + P * h, L = P * h;
-        double dV = V - 1.0, dS = S - p->S0, dP = P - p->L0;
-        W += p->kV * dV * dV + dS * dS - 0.5 * p->gamma * L + (p->kP != 0.0 ? p->kP * dP * dP : 0.0);
+        double cA, cP;
+        W += prism_cell(p, A, P, h, grad, &cA, &cP, &gh, &vir);
         if (!grad) continue;
-        double cV = 2.0 * p->kV * dV, cS = 2.0 * dS;
-        double cA = cV * h + 2.0 * cS;
-        double cP = cS * h - 0.5 * p->gamma * h + (p->kP != 0.0 ? 2.0 * p->kP * dP : 0.0);
-        gh += cV * A + cS * P - 0.5 * p->gamma * P;
-        vir += cA * 2.0 * A + cP * P;
         ws->cP[c] = cP;
         if (g_pos) {
             const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES;
@@ -90,15 +103,9 @@ double ev_vae_energy(const ev_vae_params *p, const ev_tissue *t, const double *p
                 A = ev_polygon_area(n, a);
                 P = ev_polygon_perimeter(n, a);
             }
-            double V = A * h, S = 2.0 * A + P * h, L = P * h;
-            double dV = V - 1.0, dS = S - p->S0, dP = P - p->L0;
-            W += p->kV * dV * dV + dS * dS - 0.5 * p->gamma * L + (p->kP != 0.0 ? p->kP * dP * dP : 0.0);
+            double cA, cP;
+            W += prism_cell(p, A, P, h, grad, &cA, &cP, &gh, &vir);
             if (!grad) continue;
-            double cV = 2.0 * p->kV * dV, cS = 2.0 * dS;
-            double cA = cV * h + 2.0 * cS;
-            double cP = cS * h - 0.5 * p->gamma * h + (p->kP != 0.0 ? 2.0 * p->kP * dP : 0.0);
-            gh += cV * A + cS * P - 0.5 * p->gamma * P;
-            vir += cA * 2.0 * A + cP * P;
             if (g_pos)
                 for (int j = 0; j < n; j++) {
                     int v = cv[j];
