@@ -12,6 +12,11 @@
  *   EV_MIN_BFGS   GSL gsl_multimin_fdfminimizer_vector_bfgs2.
  *   EV_MIN_EULER  explicit Euler gradient descent x <- x - dt g (the paper's
  *                 integrator, dt = Delta t / eta = 1e-3).
+ *   EV_MIN_NEWTON damped Newton with the sparse analytic Hessian supplied by
+ *                 ev_minimize_set_hessian (ev_newton.h); needs that callback.
+ *   EV_MIN_LBFGS  limited-memory BFGS with a round-off-safe (approximate
+ *                 Wolfe) line search, ev_lbfgs.h; vertices move at most
+ *                 max_move per iteration.
  *
  * Convergence ("max force"): the first 2*npair components are grouped in
  * 2-vectors (vertex positions) and measured by their Euclidean norm, the
@@ -27,7 +32,7 @@
 
 #include <stddef.h>
 
-enum ev_minimize_method { EV_MIN_FIRE = 0, EV_MIN_CG, EV_MIN_BFGS, EV_MIN_EULER, EV_MIN_NMETHODS };
+enum ev_minimize_method { EV_MIN_FIRE = 0, EV_MIN_CG, EV_MIN_BFGS, EV_MIN_EULER, EV_MIN_LBFGS, EV_MIN_NEWTON, EV_MIN_NMETHODS };
 
 /* Energy and gradient at x[n]: *f = f(x), g[n] = grad f(x). Returns EV_OK or
  * an ev_status (which aborts the minimization). */
@@ -36,7 +41,9 @@ typedef int (*ev_minimize_fdf)(const double *x, double *f, double *g, void *para
 typedef struct ev_minimize_opts {
     double dt;         /* FIRE initial step, Euler step (default FIRE 0.02, Euler 1e-3) */
     double dt_max;     /* FIRE largest step (default 0.2) */
-    double max_move;   /* FIRE: largest change of one component in one step (default 0.05) */
+    double max_move;   /* FIRE: largest change of one component in one step (default 0.05);
+                        * L-BFGS: largest vertex displacement in one iteration (default 0.05) */
+    int memory;        /* L-BFGS: curvature pairs kept (default 10) */
     double dt_stiffness; /* FIRE: if > 0, dt_max is capped at dt_stiffness / sqrt(lambda_max), with
                           * lambda_max the largest Hessian eigenvalue at the start point (power
                           * iteration, 20 finite-difference Hessian-vector products) */
@@ -48,7 +55,7 @@ typedef struct ev_minimize_opts {
 
 /* Fill o with the defaults of method. */
 void ev_minimize_defaults(int method, ev_minimize_opts *o);
-/* "fire", "cg", "bfgs", "euler" -> method, or -1. */
+/* "fire", "cg", "bfgs", "euler", "lbfgs", "newton" -> method, or -1. */
 int ev_minimize_method_from_name(const char *name);
 const char *ev_minimize_method_name(int method);
 
@@ -58,6 +65,13 @@ typedef struct ev_minimize ev_minimize;
  * 2-vectors. NULL on failure (message set). */
 ev_minimize *ev_minimize_alloc(int method, size_t n, size_t npair);
 void ev_minimize_free(ev_minimize *m); /* NULL is a no-op */
+
+/* Newton: the Hessian callback (called with the params given to init) and
+ * the sparse matrix it fills (borrowed; order 2*npair). Call before init.
+ * EV_EINVAL for other methods. */
+struct ev_sparse;
+typedef int (*ev_minimize_hess)(const double *x, struct ev_sparse *K, double *B, double *D, void *params);
+int ev_minimize_set_hessian(ev_minimize *m, ev_minimize_hess hess, struct ev_sparse *K);
 
 /* Start from x0[n] (copied); evaluates f and g once. opts NULL = defaults.
  * The fdf/params pair must stay valid until the next init or free. */

@@ -13,6 +13,10 @@
 #include "ev_vae.h"
 #include "ev_projected.h"
 #include "ev_minimize.h"
+#include "ev_lbfgs.h"
+#include "ev_sparse.h"
+#include "ev_hessian.h"
+#include "ev_newton.h"
 #include "ev_sweep_io.h"
 #include "ev_relax.h"
 

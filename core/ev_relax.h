@@ -47,9 +47,17 @@ typedef struct ev_relax_params {
     double perturb;      /* random displacement amplitude (0 = none), see ev_relax_perturb */
     unsigned long seed;  /* its mt19937 seed */
     int perturb_once;    /* 1: perturb the first state only; 0: before every relaxation of a sweep */
+    int predictor;       /* EV_PREDICT_SECANT: start each sweep state (from the third on) from the secant
+                          * extrapolation of the two previous relaxed states; EV_PREDICT_NONE: from the
+                          * previous state rescaled affinely. See ev_relax_sweep. */
 } ev_relax_params;
 
+enum ev_relax_predictor { EV_PREDICT_NONE = 0, EV_PREDICT_SECANT = 1 };
+
 typedef struct ev_relax ev_relax;
+
+/* NULL when the newton minimizer supports the model of p, else why not. */
+const char *ev_relax_newton_unsupported(const ev_relax_params *p);
 
 /* Copy input, rescale it (projected: unit mean area; 3D: to xi, h = 1/A) and
  * allocate the minimizer. NULL on failure (message set). */

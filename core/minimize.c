@@ -2,6 +2,8 @@
 #include "ev_minimize.h"
 
 #include "ev_error.h"
+#include "ev_lbfgs.h"
+#include "ev_newton.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
@@ -30,9 +32,15 @@ struct ev_minimize {
     int cvalid, stalls;
     int stalled;       /* the last run ended because the method made no progress */
     double lmax;       /* FIRE: Hessian's largest eigenvalue estimated at init */
+    /* L-BFGS */
+    ev_lbfgs *lb;
+    int lb_memory;     /* memory lb was allocated with */
+    /* Newton */
+    ev_newton *nw;
+    ev_minimize_hess hess;
 };
 
-static const char *names[EV_MIN_NMETHODS] = {"fire", "cg", "bfgs", "euler"};
+static const char *names[EV_MIN_NMETHODS] = {"fire", "cg", "bfgs", "euler", "lbfgs", "newton"};
 
 int ev_minimize_method_from_name(const char *name)
 {
@@ -58,7 +66,8 @@ void ev_minimize_defaults(int method, ev_minimize_opts *o)
     o->f_alpha = 0.99;
     o->dt_stiffness = method == EV_MIN_FIRE ? 1.25 : 0.0;
     o->gsl_step = 0.01;
-    o->gsl_tol = method == EV_MIN_BFGS ? 0.1 : 0.1;
+    o->gsl_tol = 0.1;
+    o->memory = 10;
 }
 
 double ev_minimize_force_norm(size_t n, size_t npair, const double *g)
@@ -113,9 +122,21 @@ void ev_minimize_free(ev_minimize *m)
     free(m->v);
     if (m->gs) gsl_multimin_fdfminimizer_free(m->gs);
     if (m->gx) gsl_vector_free(m->gx);
+    ev_lbfgs_free(m->lb);
+    ev_newton_free(m->nw);
     free(m->cx);
     free(m->cg);
     free(m);
+}
+
+int ev_minimize_set_hessian(ev_minimize *m, ev_minimize_hess hess, struct ev_sparse *K)
+{
+    if (m->method != EV_MIN_NEWTON) return ev_error_set(EV_EINVAL, "only the newton minimizer takes a Hessian");
+    ev_newton_free(m->nw);
+    m->nw = ev_newton_alloc(m->n, m->npair, K);
+    if (!m->nw) return EV_ENOMEM;
+    m->hess = hess;
+    return EV_OK;
 }
 
 /* GSL adaptors with a one-point cache (GSL asks for f and df at the same x). */
@@ -254,6 +275,20 @@ int ev_minimize_init(ev_minimize *m, ev_minimize_fdf fdf, void *params, const do
     if (st) return st;
     m->fmax = ev_minimize_force_norm(m->n, m->npair, m->g);
     m->lmax = NAN;
+    if (m->method == EV_MIN_LBFGS) {
+        if (!m->lb || m->lb_memory != m->o.memory) {
+            ev_lbfgs_free(m->lb);
+    ev_newton_free(m->nw);
+            m->lb = ev_lbfgs_alloc(m->n, m->npair, m->o.memory);
+            if (!m->lb) return EV_ENOMEM;
+            m->lb_memory = m->o.memory;
+        }
+        ev_lbfgs_reset(m->lb);
+    }
+    if (m->method == EV_MIN_NEWTON) {
+        if (!m->nw) return ev_error_set(EV_EINVAL, "the newton minimizer needs a Hessian (ev_minimize_set_hessian)");
+        ev_newton_reset(m->nw);
+    }
     if (m->method == EV_MIN_FIRE && m->o.dt_stiffness > 0) {
         if ((st = stiffness(m, 20, &m->lmax))) return st;
         if (m->lmax > 0) {
@@ -312,6 +347,20 @@ int ev_minimize_iterate(ev_minimize *m)
     switch (m->method) {
     case EV_MIN_FIRE:
         st = fire_step(m);
+        break;
+    case EV_MIN_LBFGS:
+        st = ev_lbfgs_iterate(m->lb, m->fdf, m->params, m->o.max_move, m->x, &m->f, m->g, &m->nevals);
+        if (st == EV_ENOCONV) {
+            m->fmax = ev_minimize_force_norm(m->n, m->npair, m->g);
+            return st;
+        }
+        break;
+    case EV_MIN_NEWTON:
+        st = ev_newton_iterate(m->nw, m->fdf, m->hess, m->params, m->o.max_move, m->x, &m->f, m->g, &m->nevals);
+        if (st == EV_ENOCONV) {
+            m->fmax = ev_minimize_force_norm(m->n, m->npair, m->g);
+            return st;
+        }
         break;
     case EV_MIN_EULER:
         for (size_t i = 0; i < m->n; i++) m->x[i] -= m->o.dt * m->g[i];

@@ -2,6 +2,7 @@
 #include "ev_relax.h"
 
 #include "ev_error.h"
+#include "ev_hessian.h"
 #include "ev_prism.h"
 #include "ev_projected.h"
 #include "ev_theory.h"
@@ -26,9 +27,40 @@ struct ev_relax {
     gsl_rng *rng;        /* perturbation stream */
     ev_prism_ws *ws;     /* edge workspace of the closed-form energies */
     int nrelax;          /* relaxations done (perturb_once) */
+    ev_sparse *K;        /* newton: the vertex Hessian */
 };
 
 static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
+
+const char *ev_relax_newton_unsupported(const ev_relax_params *p)
+{
+    if (p->model == EV_MODEL_PROJECTED) return NULL;
+    if (p->vae.asymmetric) return "the newton minimizer does not support --asymmetric";
+    if (p->vae.general) return "the newton minimizer does not support --general-geometry";
+    if (p->free_box) return "the newton minimizer does not support --free-box";
+    return NULL;
+}
+
+/* Newton Hessians in the unknowns of pack(): positions, then x_h = h sqrt(nv). */
+static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, void *params)
+{
+    ev_relax *r = params;
+    (void)B;
+    (void)D;
+    ev_projected_params pp = {r->p.kA, r->p0};
+    ev_hessian_eval(r->t, NULL, &pp, x, 0.0, K, NULL, NULL);
+    return EV_OK;
+}
+
+static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *params)
+{
+    ev_relax *r = params;
+    double h = x[r->ih] / r->sq, hh;
+    ev_hessian_eval(r->t, &r->p.vae, NULL, x, h, K, B, &hh);
+    for (size_t i = 0; i < r->ih; i++) B[i] /= r->sq;
+    D[0] = hh / (r->sq * r->sq);
+    return EV_OK;
+}
 
 static void scale_inplane(ev_tissue *t, double lambda)
 {
@@ -98,6 +130,15 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     if (!r->min) goto fail;
     r->ws = ev_prism_ws_alloc(r->t);
     if (!r->ws) goto fail;
+    if (p->method == EV_MIN_NEWTON) {
+        if (ev_relax_newton_unsupported(p)) {
+            ev_error_set(EV_EINVAL, "%s", ev_relax_newton_unsupported(p));
+            goto fail;
+        }
+        r->K = ev_hessian_pattern(r->t);
+        if (!r->K || ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K))
+            goto fail;
+    }
     r->rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!r->rng) {
         ev_error_set(EV_ENOMEM, "out of memory");
@@ -127,6 +168,7 @@ void ev_relax_free(ev_relax *r)
     free(r->cV);
     if (r->rng) gsl_rng_free(r->rng);
     ev_prism_ws_free(r->ws);
+    ev_sparse_free(r->K);
     free(r);
 }
 
@@ -347,11 +389,46 @@ int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row)
     return fabs(row->mean_p - row->p0) <= p->threshold;
 }
 
-/* Relax at value and append the row. */
-static int step(ev_relax *r, int control, double value, int refined, ev_sweep *out, int *stalled)
+/* Secant predictor: the state after ev_relax_set_control (the newer row b
+ * rescaled to the new box) is replaced by u = u_b + theta (u_b - u_a) in
+ * box-reduced coordinates u = position / box (differences by minimum image),
+ * and, in 3D, the height by eta = eta_b + theta (eta_b - eta_a) with
+ * eta = h * (box area / N), the height relative to a volume-1 prism. */
+static void predict(ev_relax *r, const ev_sweep_row *a, const ev_sweep_row *b, double theta)
+{
+    ev_tissue *t = r->t;
+    const int nv = t->nv;
+    for (int layer = 0; layer < 2; layer++) {
+        double *pos = layer ? t->pos_basal : t->pos;
+        const double *pa = layer ? a->position_basal : a->position, *pb = layer ? b->position_basal : b->position;
+        if (!pos || !pa || !pb) continue;
+        for (int v = 0; v < nv; v++)
+            for (int k = 0; k < 2; k++) {
+                double ub = pb[2 * v + k] / b->box[k], ua = pa[2 * v + k] / a->box[k];
+                double du = ub - ua;
+                du -= nearbyint(du);
+                pos[2 * v + k] = (ub + theta * du) * t->box[k];
+            }
+    }
+    if (r->p.model == EV_MODEL_VAE) {
+        const int nc = t->nc;
+        double eb = b->height * b->box[0] * b->box[1] / nc, ea = a->height * a->box[0] * a->box[1] / nc;
+        double eta = eb + theta * (eb - ea);
+        if (eta > 0) t->height = eta * nc / box_area(t);
+    }
+    ev_tissue_wrap(t);
+}
+
+/* Relax at value and append the row; prev_a, prev_b (older, newer; may be
+ * NULL) are the two previous relaxed states for the predictor. */
+static int step(ev_relax *r, int control, double value, int refined, ev_sweep *out, int *stalled,
+                const ev_sweep_row *prev_a, const ev_sweep_row *prev_b)
 {
     int st = ev_relax_set_control(r, control, value);
     if (st) return st;
+    if (prev_a && prev_b && r->p.predictor == EV_PREDICT_SECANT && !r->p.free_box &&
+        prev_b->control != prev_a->control)
+        predict(r, prev_a, prev_b, (value - prev_b->control) / (prev_b->control - prev_a->control));
     if (r->p.perturb > 0 && (!r->p.perturb_once || r->nrelax == 0) && (st = ev_relax_perturb(r))) return st;
     r->nrelax++;
     int conv;
@@ -375,7 +452,8 @@ int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double
     int base = out->n;
     int dir = (n > 1 && values[n - 1] < values[0]) ? -1 : 1;
     for (int i = 0; i < n; i++) {
-        if ((st = step(r, control, values[i], 0, out, &stalled))) return st;
+        const ev_sweep_row *pa = i >= 2 ? &out->rows[out->n - 2] : NULL, *pb = i >= 2 ? &out->rows[out->n - 1] : NULL;
+        if ((st = step(r, control, values[i], 0, out, &stalled, pa, pb))) return st;
         if (report) report(ctx, &out->rows[out->n - 1], stalled, ++done, n);
     }
     if (refine_tol > 0) {
@@ -387,7 +465,7 @@ int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double
             while (fabs(hi - lo) > refine_tol) {
                 double mid = 0.5 * (lo + hi);
                 if ((st = ev_relax_restore(r, &out->rows[lo_row]))) return st;
-                if ((st = step(r, control, mid, 1, out, &stalled))) return st;
+                if ((st = step(r, control, mid, 1, out, &stalled, NULL, NULL))) return st;
                 int k = out->n - 1;
                 if (report) report(ctx, &out->rows[k], stalled, ++done, n);
                 if (ev_relax_compatible(&r->p, &out->rows[k]) == c_lo) {

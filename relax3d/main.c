@@ -44,9 +44,14 @@ static void usage(FILE *f)
             "  --perturb EPS           random displacement, uniform in [-EPS, EPS] sqrt(A) per coordinate, before\n"
             "                          every relaxation (a perfect lattice is a stationary point; default 0)\n"
             "  --perturb-once          perturb the first state only\n"
+            "  --predictor none|secant start each sweep state from the previous state rescaled affinely (none,\n"
+            "                          default) or from the secant extrapolation of the two previous relaxed\n"
+            "                          states (secant; not with --free-box)\n"
             "  --seed S                seed of the perturbation (default 1)\n"
             "Minimizer:\n"
-            "  --minimizer fire|cg|bfgs|euler  FIRE (default), GSL conjugate_pr, GSL vector_bfgs2, explicit Euler\n"
+            "  --minimizer fire|cg|bfgs|euler|lbfgs|newton  FIRE (default), GSL conjugate_pr, GSL vector_bfgs2,\n"
+            "                          explicit Euler, own L-BFGS, damped Newton with the sparse analytic Hessian\n"
+            "                          (newton: projected model or symmetric prisms without --free-box)\n"
             "  --ftol F                converged when max force <= F (default 1e-12 projected, 1e-10 3D)\n"
             "  --max-steps N           iteration cap per state (default 1000000); a capped state is reported\n"
             "  --dt X                  FIRE initial step (0.02) / Euler step (1e-3)\n"
@@ -63,7 +68,7 @@ static void usage(FILE *f)
 enum {
     O_MODEL = 256, O_ASYM, O_GENERAL, O_S0, O_GAMMA, O_KV, O_KA, O_KH, O_H0, O_KP, O_L0, O_XI, O_XISW, O_P0SW,
     O_GSW, O_FREE, O_REFINE, O_THRESH, O_PERTURB, O_SEED, O_MIN, O_FTOL, O_MAXS, O_DT, O_DTMAX, O_PROGRESS,
-    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS
+    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED
 };
 
 typedef struct report_ctx {
@@ -130,9 +135,10 @@ int main(int argc, char **argv)
         {"max-steps", required_argument, 0, O_MAXS},  {"dt", required_argument, 0, O_DT},
         {"dt-max", required_argument, 0, O_DTMAX},    {"output", required_argument, 0, 'o'},
         {"progress", no_argument, 0, O_PROGRESS},     {"quiet", no_argument, 0, O_QUIET},
-        {"perturb-once", no_argument, 0, O_PONCE},    {"dt-stiffness", required_argument, 0, O_DTS},    {"help", no_argument, 0, O_HELP},             {"version", no_argument, 0, O_VERSION},
+        {"perturb-once", no_argument, 0, O_PONCE},    {"dt-stiffness", required_argument, 0, O_DTS},
+        {"predictor", required_argument, 0, O_PRED},  {"help", no_argument, 0, O_HELP},             {"version", no_argument, 0, O_VERSION},
         {0, 0, 0, 0}};
-    int perturb_once = 0;
+    int perturb_once = 0, predictor = EV_PREDICT_NONE;
     int model = EV_MODEL_VAE, asym = 0, general = 0, free_box = 0, progress = 0, quiet = 0;
     double S0 = NAN, gamma = 0.0, kV = 100.0, kA = 100.0, kh = 0.0, h0 = 1.0, kP = 0.0, L0 = NAN;
     double dt_stiff = NAN;
@@ -188,10 +194,16 @@ int main(int argc, char **argv)
         case O_PERTURB: perturb = ev_opt_nonnegative(prog, "--perturb", optarg); break;
         case O_DTS: dt_stiff = ev_opt_nonnegative(prog, "--dt-stiffness", optarg); break;
         case O_PONCE: perturb_once = 1; break;
+        case O_PRED:
+            if (strcmp(optarg, "secant") == 0) predictor = EV_PREDICT_SECANT;
+            else if (strcmp(optarg, "none") == 0) predictor = EV_PREDICT_NONE;
+            else ev_usage_error(prog, "--predictor must be secant or none, got '%s'", optarg);
+            break;
         case O_SEED: seed = ev_opt_long(prog, "--seed", optarg, 0, 4294967295L); break;
         case O_MIN:
             method = ev_minimize_method_from_name(optarg);
-            if (method < 0) ev_usage_error(prog, "--minimizer must be fire, cg, bfgs or euler, got '%s'", optarg);
+            if (method < 0)
+                ev_usage_error(prog, "--minimizer must be fire, cg, bfgs, euler, lbfgs or newton, got '%s'", optarg);
             break;
         case O_FTOL: ftol = ev_opt_positive(prog, "--ftol", optarg); break;
         case O_MAXS: max_steps = ev_opt_long(prog, "--max-steps", optarg, 1, 1000000000000L); break;
@@ -265,6 +277,9 @@ int main(int argc, char **argv)
     rp.perturb = perturb;
     rp.seed = (unsigned long)seed;
     rp.perturb_once = perturb_once;
+    rp.predictor = predictor;
+    if (method == EV_MIN_NEWTON && ev_relax_newton_unsupported(&rp))
+        ev_usage_error(prog, "%s", ev_relax_newton_unsupported(&rp));
     const char *cname = control == EV_CONTROL_XI ? "xi" : control == EV_CONTROL_P0 ? "p0" : "gamma";
 
     gsl_set_error_handler_off();
@@ -339,6 +354,7 @@ int main(int argc, char **argv)
     AD("perturb", perturb);
     AI("seed", seed);
     AI("perturb_once", perturb_once);
+    AS("predictor", predictor == EV_PREDICT_SECANT && !free_box ? "secant" : "none");
     AS("minimizer", ev_minimize_method_name(method));
     AD("ftol", ftol);
     AI("max_steps", max_steps);

@@ -1,5 +1,5 @@
 /* Every minimizer (FIRE, GSL conjugate_pr, GSL vector_bfgs2, explicit Euler
- * at dt = 1e-3) started from the same relaxed neighbouring state of a
+ * at dt = 1e-3, our L-BFGS, damped Newton with the analytic Hessian) started from the same relaxed neighbouring state of a
  * disordered tissue reaches the same minimum: energy to 1e-10 relative.
  * The disordered tissue: a 6 x 6 lattice perturbed strongly and relaxed in the
  * floppy regime of the projected model (p0 = 3.9), where it stays disordered.
@@ -33,14 +33,15 @@ static double relax_with(const ev_tissue *start, ev_relax_params p, int method, 
 static void compare(const char *name, const ev_tissue *start, ev_relax_params p, int control, double value,
                     double expect)
 {
-    const int methods[4] = {EV_MIN_FIRE, EV_MIN_CG, EV_MIN_BFGS, EV_MIN_EULER};
+    enum { NM = 6 };
+    const int methods[NM] = {EV_MIN_FIRE, EV_MIN_CG, EV_MIN_BFGS, EV_MIN_EULER, EV_MIN_LBFGS, EV_MIN_NEWTON};
     /* force tolerances: the GSL line searches stall at max force ~1e-7 (the
      * energy decrease of a step, ~f^2/k, is then at the round-off of W); they
      * are asked for 1e-9 and must either reach it or stop by stalling (not by
      * the iteration cap), and the energies must agree to 1e-10 all the same */
-    const double ftols[4] = {1e-11, 1e-9, 1e-9, 1e-9};
-    double E[4];
-    for (int k = 0; k < 4; k++) {
+    const double ftols[NM] = {1e-11, 1e-9, 1e-9, 1e-9, 1e-11, 1e-11};
+    double E[NM];
+    for (int k = 0; k < NM; k++) {
         int conv, stalled;
         long it;
         double fm;
@@ -51,7 +52,7 @@ static void compare(const char *name, const ev_tissue *start, ev_relax_params p,
         fprintf(stderr, "%s: %-5s E = %.15g (%ld iterations, max force %.2g%s)\n", name,
                 ev_minimize_method_name(methods[k]), E[k], it, fm, stalled ? ", stalled" : "");
     }
-    for (int k = 1; k < 4; k++)
+    for (int k = 1; k < NM; k++)
         CHECK(fabs(E[k] - E[0]) <= 1e-10 * fabs(E[0]), "%s: %s energy %.15g differs from FIRE %.15g", name,
               ev_minimize_method_name(methods[k]), E[k], E[0]);
     if (isfinite(expect))

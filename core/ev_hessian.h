@@ -1,0 +1,44 @@
+/* ev_hessian — analytic Hessians of energies that are sums of per-cell
+ * functions of the cell's in-plane area A, perimeter P and one shared
+ * height h: the symmetric-prism VAE energy (closed form V = A h,
+ * S = 2A + P h, A_lat = P h; ev_vae.h) and the projected model (ev_projected.h).
+ *
+ * For a cell energy E(A, P, h) the vertex block is
+ *   E_AA gA gA^T + E_AP (gA gP^T + gP gA^T) + E_PP gP gP^T + E_A d2A + E_P d2P
+ * with gA, gP the polygon gradients, d2A the constant shoelace Hessian
+ * (d2A/dx_j dy_{j+1} = 1/2, d2A/dy_j dx_{j+1} = -1/2) and d2P the sum over
+ * sides of the length Hessian (I - e e^T)/l in the four blocks of the side's
+ * end points; the height column is E_Ah gA + E_Ph gP and the corner E_hh.
+ * Checked against finite differences of the analytic gradient (tests/relax3d). */
+#ifndef EV_HESSIAN_H
+#define EV_HESSIAN_H
+
+#include "ev_sparse.h"
+#include "ev_tissue.h"
+#include "ev_vae.h"
+#include "ev_projected.h"
+
+/* First and second derivatives of one cell's energy with respect to its
+ * area A, perimeter P and the height h. */
+typedef struct ev_cell_d2 {
+    double A, P, h, AA, AP, PP, Ah, Ph, hh;
+} ev_cell_d2;
+
+/* Symmetric-prism VAE cell (includes the cell's share kh (h - h0)^2 of the
+ * height penalty and the kP apical-perimeter term). */
+void ev_hessian_vae_cell(const ev_vae_params *p, double A, double P, double h, ev_cell_d2 *d);
+/* Projected-model cell kA (A - 1)^2 + (P - p0)^2 (no h: the h entries are 0). */
+void ev_hessian_projected_cell(const ev_projected_params *p, double A, double P, ev_cell_d2 *d);
+
+/* The vertex-graph pattern of t (vertices sharing a cell couple), block 2:
+ * unknown 2v + k is coordinate k of vertex v. NULL on failure. */
+ev_sparse *ev_hessian_pattern(const ev_tissue *t);
+
+/* Hessian of the model at positions pos[nv][2] (and height h): K (pattern of
+ * ev_hessian_pattern(t)) is overwritten with the vertex block; when hcol
+ * [nv][2] is not NULL it receives d2W/dpos dh and *hh d2W/dh2. vae NULL
+ * selects the projected model with proj. */
+void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
+                     const double *pos, double h, ev_sparse *K, double *hcol, double *hh);
+
+#endif

@@ -1,0 +1,57 @@
+/* ev_newton — damped Newton (Levenberg-Marquardt) steps with a sparse
+ * Hessian, for minimizations whose unknowns are 2*npair vertex coordinates
+ * followed by k = n - 2*npair collective unknowns (a tissue height, ...).
+ *
+ * The Hessian is supplied by a callback as a sparse vertex block K [m][m]
+ * (m = 2*npair, fixed pattern, ev_sparse.h), coupling rows B [k][m] and a
+ * dense corner D [k][k]. A step solves
+ *     ( [K B^T; B D] + mu I ) p = -g
+ * by the bordered (Schur complement) elimination: K + mu I is factored once
+ * (LDL^T), k + 1 sparse solves, a k x k dense solve. mu >= mu_floor =
+ * EV_NEWTON_MU_FLOOR * max|diag K| keeps translations (zero modes) harmless;
+ * mu grows x10 when K + mu I is not positive definite or the step is
+ * rejected, and shrinks /10 after an accepted step. A step is accepted when
+ * it lowers the energy, or (below round-off) when it raises it by at most
+ * EV_LBFGS_EPS_F |f| and lowers the max force.
+ *
+ * Factor reuse (a chord method): the factor of K + mu I is kept across steps
+ * -- and across relaxations, e.g. the states of a quasistatic sweep, whose
+ * Hessians change little -- as long as every accepted step reduces the max
+ * force by the factor EV_NEWTON_REUSE or more; otherwise, or when a step with
+ * the old factor is rejected, the Hessian is evaluated and factored afresh. Vertices move at most max_move
+ * per step, collective unknowns at most max_move * sqrt(npair) (they are
+ * extensive: ev_relax scales the height by sqrt(nv)). */
+#ifndef EV_NEWTON_H
+#define EV_NEWTON_H
+
+#include "ev_minimize.h"
+#include "ev_sparse.h"
+
+#include <stddef.h>
+
+#define EV_NEWTON_MU_FLOOR 1e-9
+#define EV_NEWTON_REUSE 0.25 /* keep a factor while each step cuts the max force at least this much */
+
+/* The Hessian callback (ev_minimize_hess): fill K (values; pattern fixed),
+ * B [k][m] and D [k][k] with the Hessian at x [n]. */
+typedef ev_minimize_hess ev_newton_hess;
+
+typedef struct ev_newton ev_newton;
+
+/* n unknowns, 2*npair of them vertex coordinates; K is the caller's matrix
+ * (order 2*npair), borrowed until free. NULL on failure. */
+ev_newton *ev_newton_alloc(size_t n, size_t npair, ev_sparse *K);
+void ev_newton_free(ev_newton *w); /* NULL is a no-op; does not free K */
+/* mu back to the floor and the counters to 0 (the factor is kept). */
+void ev_newton_reset(ev_newton *w);
+/* Factorizations and Hessian evaluations since the last reset. */
+long ev_newton_factorizations(const ev_newton *w);
+long ev_newton_hessians(const ev_newton *w);
+
+/* One step from x [n], *f, g [n] (consistent with fdf at x); on EV_OK they are
+ * the accepted point. EV_ENOCONV when no damping gives an acceptable step.
+ * *nevals counts fdf calls. */
+int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, void *params, double max_move,
+                      double *x, double *f, double *g, long *nevals);
+
+#endif

@@ -1,0 +1,144 @@
+/* ev_hessian — see ev_hessian.h. */
+#include "ev_hessian.h"
+
+#include "ev_error.h"
+#include "ev_geom.h"
+#include "ev_prism.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ev_hessian_vae_cell(const ev_vae_params *p, double A, double P, double h, ev_cell_d2 *d)
+{
+    /* W = kV (A h - 1)^2 + (2A + P h - S0)^2 - gamma/2 P h + kP (P - L0)^2 + kh (h - h0)^2 */
+    double dV = A * h - 1.0, dS = 2.0 * A + P * h - p->S0;
+    double cV = 2.0 * p->kV * dV, cS = 2.0 * dS, g2 = 0.5 * p->gamma;
+    d->A = cV * h + 2.0 * cS;
+    d->P = cS * h - g2 * h + 2.0 * p->kP * (P - p->L0);
+    d->h = cV * A + cS * P - g2 * P + 2.0 * p->kh * (h - p->h0);
+    d->AA = 2.0 * p->kV * h * h + 8.0;
+    d->AP = 4.0 * h;
+    d->PP = 2.0 * h * h + 2.0 * p->kP;
+    d->Ah = 2.0 * p->kV * A * h + cV + 4.0 * P;
+    d->Ph = 2.0 * P * h + cS - g2;
+    d->hh = 2.0 * p->kV * A * A + 2.0 * P * P + 2.0 * p->kh;
+}
+
+void ev_hessian_projected_cell(const ev_projected_params *p, double A, double P, ev_cell_d2 *d)
+{
+    memset(d, 0, sizeof *d);
+    d->A = 2.0 * p->kA * (A - 1.0);
+    d->P = 2.0 * (P - p->p0);
+    d->AA = 2.0 * p->kA;
+    d->PP = 2.0;
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+ev_sparse *ev_hessian_pattern(const ev_tissue *t)
+{
+    const int nv = t->nv;
+    int *cnt = calloc((size_t)nv + 1, sizeof *cnt), *ptr = NULL, *adj = NULL;
+    ev_sparse *s = NULL;
+    if (!cnt) goto nomem;
+    for (int c = 0; c < t->nc; c++)
+        for (int j = 0; j < t->cell_n[c]; j++) cnt[t->cell_v[(size_t)c * EV_MAX_SIDES + j]] += t->cell_n[c] - 1;
+    ptr = malloc(((size_t)nv + 1) * sizeof *ptr);
+    if (!ptr) goto nomem;
+    ptr[0] = 0;
+    for (int v = 0; v < nv; v++) ptr[v + 1] = ptr[v] + cnt[v];
+    adj = malloc(((size_t)ptr[nv] + 1) * sizeof *adj);
+    if (!adj) goto nomem;
+    memset(cnt, 0, (size_t)nv * sizeof *cnt);
+    for (int c = 0; c < t->nc; c++) {
+        const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES, n = t->cell_n[c];
+        for (int j = 0; j < n; j++)
+            for (int k = 0; k < n; k++)
+                if (k != j) adj[ptr[cv[j]] + cnt[cv[j]]++] = cv[k];
+    }
+    /* sort and deduplicate every list (two vertices may share two cells) */
+    int w = 0;
+    for (int v = 0; v < nv; v++) {
+        int a = ptr[v], b = ptr[v + 1];
+        qsort(adj + a, (size_t)(b - a), sizeof *adj, cmp_int);
+        ptr[v] = w;
+        for (int q = a; q < b; q++)
+            if (q == a || adj[q] != adj[q - 1]) adj[w++] = adj[q];
+    }
+    ptr[nv] = w;
+    s = ev_sparse_alloc_graph(nv, 2, ptr, adj);
+    free(cnt);
+    free(ptr);
+    free(adj);
+    return s;
+nomem:
+    free(cnt);
+    free(ptr);
+    free(adj);
+    ev_error_set(EV_ENOMEM, "out of memory building the Hessian pattern of %d vertices", nv);
+    return NULL;
+}
+
+void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
+                     const double *pos, double h, ev_sparse *K, double *hcol, double *hh)
+{
+    enum { M = 2 * EV_MAX_SIDES };
+    double a[M], b[M], gA[M], gP[M];
+    double H[M * M]; /* upper triangle of the cell block, row-major [m][m] */
+    ev_sparse_zero(K);
+    if (hcol) memset(hcol, 0, (size_t)t->nv * 2 * sizeof *hcol);
+    double dhh = 0.0;
+    for (int c = 0; c < t->nc; c++) {
+        const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES;
+        int n = ev_prism_unwrap(t, c, pos, NULL, a, b, NULL), m = 2 * n;
+        double A, P;
+        ev_polygon_area_perimeter_grad(n, a, &A, &P, gA, gP);
+        ev_cell_d2 d;
+        if (vae) ev_hessian_vae_cell(vae, A, P, h, &d);
+        else ev_hessian_projected_cell(proj, A, P, &d);
+        for (int i = 0; i < m; i++)
+            for (int k = i; k < m; k++)
+                H[i * m + k] = d.AA * gA[i] * gA[k] + d.AP * (gA[i] * gP[k] + gP[i] * gA[k]) + d.PP * gP[i] * gP[k];
+        for (int j = 0; j < n; j++) {
+            int nx = (j + 1 == n) ? 0 : j + 1;
+            /* shoelace: d2A/dx_j dy_nx = +1/2, d2A/dy_j dx_nx = -1/2 (stored upper: row < column) */
+            int xj = 2 * j, yj = 2 * j + 1, xn = 2 * nx, yn = 2 * nx + 1;
+            double hA = 0.5 * d.A;
+            if (xj < yn) H[xj * m + yn] += hA;
+            else H[yn * m + xj] += hA;
+            if (yj < xn) H[yj * m + xn] -= hA;
+            else H[xn * m + yj] -= hA;
+            /* side j -> nx: length Hessian (I - e e^T)/l, times E_P */
+            double ex = a[xn] - a[xj], ey = a[yn] - a[yj], l = sqrt(ex * ex + ey * ey);
+            double ux = ex / l, uy = ey / l, s = d.P / l;
+            double Mxx = s * (1.0 - ux * ux), Myy = s * (1.0 - uy * uy), Mxy = -s * ux * uy;
+            H[xj * m + xj] += Mxx;
+            H[yj * m + yj] += Myy;
+            H[xj * m + yj] += Mxy;
+            H[xn * m + xn] += Mxx;
+            H[yn * m + yn] += Myy;
+            H[xn * m + yn] += Mxy;
+            /* off-diagonal blocks -M between j and nx */
+            const int rj[2] = {xj, yj}, rn[2] = {xn, yn};
+            const double Mb[2][2] = {{Mxx, Mxy}, {Mxy, Myy}};
+            for (int p = 0; p < 2; p++)
+                for (int q = 0; q < 2; q++) {
+                    int r = rj[p], col = rn[q];
+                    if (r < col) H[r * m + col] -= Mb[p][q];
+                    else H[col * m + r] -= Mb[p][q];
+                }
+        }
+        for (int i = 0; i < m; i++) {
+            int gi = 2 * cv[i / 2] + i % 2;
+            for (int k = i; k < m; k++) ev_sparse_add(K, gi, 2 * cv[k / 2] + k % 2, H[i * m + k]);
+            if (hcol) hcol[gi] += d.Ah * gA[i] + d.Ph * gP[i];
+        }
+        dhh += d.hh;
+    }
+    if (hh) *hh = dhh;
+}

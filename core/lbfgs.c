@@ -1,0 +1,222 @@
+/* ev_lbfgs — see ev_lbfgs.h. */
+#include "ev_lbfgs.h"
+
+#include "ev_error.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define LS_DELTA 0.1  /* sufficient decrease */
+#define LS_SIGMA 0.9  /* curvature */
+#define LS_MAX_EVALS 40
+
+struct ev_lbfgs {
+    size_t n, npair;
+    int memory;      /* pairs kept */
+    int count, head; /* pairs stored; index of the oldest */
+    double *s, *y;   /* [memory][n] steps and gradient changes */
+    double *rho;     /* [memory] 1 / (y.s) */
+    double *alpha;   /* [memory] two-loop scratch */
+    double *d;       /* [n] search direction */
+    double *xt, *gt; /* [n] trial point and its gradient */
+    double *xb, *gb; /* [n] best point of a failed search */
+    int failures;    /* consecutive failed line searches */
+};
+
+ev_lbfgs *ev_lbfgs_alloc(size_t n, size_t npair, int memory)
+{
+    if (n == 0 || memory < 1 || 2 * npair > n) {
+        ev_error_set(EV_EINVAL, "bad L-BFGS request (n %zu, npair %zu, memory %d)", n, npair, memory);
+        return NULL;
+    }
+    ev_lbfgs *w = calloc(1, sizeof *w);
+    if (!w) goto fail;
+    w->n = n;
+    w->npair = npair;
+    w->memory = memory;
+    w->s = malloc((size_t)memory * n * sizeof *w->s);
+    w->y = malloc((size_t)memory * n * sizeof *w->y);
+    w->rho = malloc((size_t)memory * sizeof *w->rho);
+    w->alpha = malloc((size_t)memory * sizeof *w->alpha);
+    w->d = malloc(n * sizeof *w->d);
+    w->xt = malloc(n * sizeof *w->xt);
+    w->gt = malloc(n * sizeof *w->gt);
+    w->xb = malloc(n * sizeof *w->xb);
+    w->gb = malloc(n * sizeof *w->gb);
+    if (!w->s || !w->y || !w->rho || !w->alpha || !w->d || !w->xt || !w->gt || !w->xb || !w->gb) goto fail;
+    return w;
+fail:
+    ev_lbfgs_free(w);
+    ev_error_set(EV_ENOMEM, "out of memory allocating L-BFGS for %zu unknowns", n);
+    return NULL;
+}
+
+void ev_lbfgs_free(ev_lbfgs *w)
+{
+    if (!w) return;
+    free(w->s);
+    free(w->y);
+    free(w->rho);
+    free(w->alpha);
+    free(w->d);
+    free(w->xt);
+    free(w->gt);
+    free(w->xb);
+    free(w->gb);
+    free(w);
+}
+
+void ev_lbfgs_reset(ev_lbfgs *w)
+{
+    w->count = w->head = 0;
+    w->failures = 0;
+}
+
+static double dot(size_t n, const double *a, const double *b)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++) s += a[i] * b[i];
+    return s;
+}
+
+/* d = -H g by the two-loop recursion (steepest descent without pairs). */
+static void direction(ev_lbfgs *w, const double *g)
+{
+    const size_t n = w->n;
+    double *d = w->d;
+    for (size_t i = 0; i < n; i++) d[i] = -g[i];
+    if (w->count == 0) return;
+    for (int k = w->count - 1; k >= 0; k--) { /* newest to oldest */
+        int j = (w->head + k) % w->memory;
+        const double *s = w->s + (size_t)j * n, *y = w->y + (size_t)j * n;
+        double a = w->rho[j] * dot(n, s, d);
+        w->alpha[j] = a;
+        for (size_t i = 0; i < n; i++) d[i] -= a * y[i];
+    }
+    int jn = (w->head + w->count - 1) % w->memory;
+    const double *yn = w->y + (size_t)jn * n;
+    double gamma = 1.0 / (w->rho[jn] * dot(n, yn, yn)); /* s.y / y.y */
+    for (size_t i = 0; i < n; i++) d[i] *= gamma;
+    for (int k = 0; k < w->count; k++) { /* oldest to newest */
+        int j = (w->head + k) % w->memory;
+        const double *s = w->s + (size_t)j * n, *y = w->y + (size_t)j * n;
+        double b = w->rho[j] * dot(n, y, d);
+        for (size_t i = 0; i < n; i++) d[i] += (w->alpha[j] - b) * s[i];
+    }
+}
+
+/* Store s = xt - x, y = gt - g when y.s > 0 (else keep the pairs as they are). */
+static void store_pair(ev_lbfgs *w, const double *x, const double *g)
+{
+    const size_t n = w->n;
+    double ys = 0.0, yy = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double si = w->xt[i] - x[i], yi = w->gt[i] - g[i];
+        ys += yi * si;
+        yy += yi * yi;
+    }
+    if (!(ys > 0) || !(yy > 0) || !isfinite(ys) || !isfinite(yy)) return;
+    int j;
+    if (w->count < w->memory) {
+        j = (w->head + w->count) % w->memory;
+        w->count++;
+    } else { /* overwrite the oldest */
+        j = w->head;
+        w->head = (w->head + 1) % w->memory;
+    }
+    double *s = w->s + (size_t)j * n, *y = w->y + (size_t)j * n;
+    for (size_t i = 0; i < n; i++) {
+        s[i] = w->xt[i] - x[i];
+        y[i] = w->gt[i] - g[i];
+    }
+    w->rho[j] = 1.0 / ys;
+}
+
+/* Largest vertex displacement of the direction (2-vector norm). */
+static double max_vertex_step(const ev_lbfgs *w)
+{
+    double m = 0.0;
+    for (size_t i = 0; i < w->npair; i++) {
+        double s = w->d[2 * i] * w->d[2 * i] + w->d[2 * i + 1] * w->d[2 * i + 1];
+        if (s > m) m = s;
+    }
+    return sqrt(m);
+}
+
+int ev_lbfgs_iterate(ev_lbfgs *w, ev_minimize_fdf fdf, void *params, double max_move, double *x, double *f,
+                     double *g, long *nevals)
+{
+    const size_t n = w->n;
+    direction(w, g);
+    double gd0 = dot(n, g, w->d);
+    if (!(gd0 < 0.0)) { /* not a descent direction: forget the curvature */
+        ev_lbfgs_reset(w);
+        direction(w, g);
+        gd0 = dot(n, g, w->d);
+        if (!(gd0 < 0.0)) return EV_ENOCONV; /* zero gradient */
+    }
+    const double f0 = *f, slack = EV_LBFGS_EPS_F * fabs(f0);
+    double vmax = max_vertex_step(w);
+    double amax = (max_move > 0 && vmax > 0) ? max_move / vmax : INFINITY;
+    double a = fmin(1.0, amax);
+    double lo = 0.0, dlo = gd0, hi = INFINITY, dhi = NAN;
+    double fbest = f0;
+    int have_best = 0;
+    for (int k = 0; k < LS_MAX_EVALS; k++) {
+        for (size_t i = 0; i < n; i++) w->xt[i] = x[i] + a * w->d[i];
+        double ft;
+        (*nevals)++;
+        int st = fdf(w->xt, &ft, w->gt, params);
+        if (st) return st;
+        double dphi = dot(n, w->gt, w->d);
+        int finite = isfinite(ft) && isfinite(dphi);
+        int armijo = finite && ft <= f0 + LS_DELTA * a * gd0;
+        int approx = finite && ft <= f0 + slack && dphi <= (2.0 * LS_DELTA - 1.0) * gd0;
+        int curv = finite && dphi >= LS_SIGMA * gd0;
+        if (finite && ft < fbest) {
+            fbest = ft;
+            have_best = 1;
+            memcpy(w->xb, w->xt, n * sizeof *x);
+            memcpy(w->gb, w->gt, n * sizeof *g);
+        }
+        if ((armijo || approx) && (curv || a >= amax)) {
+            store_pair(w, x, g);
+            memcpy(x, w->xt, n * sizeof *x);
+            memcpy(g, w->gt, n * sizeof *g);
+            *f = ft;
+            w->failures = 0;
+            return EV_OK;
+        }
+        if ((armijo || approx) && !curv) { /* still steeply downhill: go further */
+            lo = a;
+            dlo = dphi;
+        } else { /* overshot (energy up or slope too positive) */
+            hi = a;
+            dhi = finite ? dphi : NAN;
+        }
+        if (isinf(hi)) {
+            a = fmin(4.0 * a, amax);
+        } else {
+            double width = hi - lo;
+            if (!(width > 1e-15 * hi)) break;
+            double next = 0.5 * (lo + hi);
+            if (isfinite(dhi) && dhi > dlo) { /* secant zero of phi' */
+                double sec = lo - dlo * width / (dhi - dlo);
+                if (sec > lo + 0.1 * width && sec < hi - 0.1 * width) next = sec;
+            }
+            a = next;
+        }
+    }
+    /* No acceptable step: keep the best point if it lowered f, forget the
+     * curvature, and give up after the second failure in a row. */
+    int failures = w->failures + 1;
+    ev_lbfgs_reset(w);
+    w->failures = failures;
+    if (have_best) {
+        memcpy(x, w->xb, n * sizeof *x);
+        memcpy(g, w->gb, n * sizeof *g);
+        *f = fbest;
+    }
+    return failures >= 2 ? EV_ENOCONV : EV_OK;
+}

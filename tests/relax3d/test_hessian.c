@@ -1,0 +1,153 @@
+/* The sparse LDL^T solver and the analytic Hessians (ev_sparse, ev_hessian).
+ *  1. Sparse: a random symmetric diagonally dominant matrix on the Hessian
+ *     pattern of a disordered tissue: (A + s I) x = b solved to a relative
+ *     residual <= 1e-12 for s = 0 and s = 0.5; a matrix with a negative
+ *     diagonal entry is refused (EV_ENOCONV); the pattern holds exactly the
+ *     vertex pairs that share a cell.
+ *  2. Hessian = central finite differences of the analytic gradient, column
+ *     by column (every vertex coordinate and h), relative error <= 1e-6, for
+ *     the symmetric-prism VAE energy with every term on (kV, S0, gamma, kh,
+ *     kP) and for the projected model, on a disordered tissue whose cells
+ *     straddle the periodic boundary; entries outside the pattern vanish. */
+#include "rx_common.h"
+#include "../ev_test.h"
+
+#include <string.h>
+
+static void test_sparse(const ev_tissue *t)
+{
+    ev_sparse *K = ev_hessian_pattern(t);
+    CHECK(K != NULL, "pattern: %s", ev_error_message());
+    const int m = ev_sparse_order(K);
+    CHECK(m == 2 * t->nv, "order %d, expected %d", m, 2 * t->nv);
+    /* the pattern: vertex pairs sharing a cell, and only those */
+    int *share = calloc((size_t)t->nv * t->nv, sizeof *share), npairs = 0;
+    for (int c = 0; c < t->nc; c++)
+        for (int j = 0; j < t->cell_n[c]; j++)
+            for (int k = 0; k < t->cell_n[c]; k++)
+                share[t->cell_v[c * EV_MAX_SIDES + j] * t->nv + t->cell_v[c * EV_MAX_SIDES + k]] = 1;
+    for (int u = 0; u < t->nv; u++)
+        for (int v = u; v < t->nv; v++) {
+            int in = ev_sparse_add(K, 2 * u, 2 * v + 1, 0.0) == 0;
+            CHECK(in == share[u * t->nv + v], "pattern: pair (%d, %d) %s", u, v, in ? "extra" : "missing");
+            npairs += share[u * t->nv + v];
+        }
+    /* entries: 3 per diagonal vertex block, 4 per off-diagonal vertex pair */
+    CHECK(ev_sparse_nnz(K) == (size_t)(4 * npairs - t->nv), "nnz %zu, expected %d", ev_sparse_nnz(K),
+          4 * npairs - t->nv);
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 11);
+    ev_sparse_zero(K);
+    double *rowsum = calloc(m, sizeof *rowsum);
+    for (int u = 0; u < t->nv; u++)
+        for (int v = u; v < t->nv; v++) {
+            if (!share[u * t->nv + v]) continue;
+            for (int a = 0; a < 2; a++)
+                for (int b = 0; b < 2; b++) {
+                    int i = 2 * u + a, j = 2 * v + b;
+                    if (u == v && b < a) continue;
+                    if (i == j) continue;
+                    double x = 2 * gsl_rng_uniform(r) - 1;
+                    ev_sparse_add(K, i, j, x);
+                    rowsum[i] += fabs(x);
+                    rowsum[j] += fabs(x);
+                }
+        }
+    for (int i = 0; i < m; i++) ev_sparse_add(K, i, i, rowsum[i] + 0.1 + gsl_rng_uniform(r));
+    double *b = malloc(m * sizeof *b), *x = malloc(m * sizeof *x), *y = malloc(m * sizeof *y);
+    for (int i = 0; i < m; i++) b[i] = 2 * gsl_rng_uniform(r) - 1;
+    const double shifts[2] = {0.0, 0.5};
+    for (int s = 0; s < 2; s++) {
+        CHECK(ev_sparse_factor(K, shifts[s]) == EV_OK, "factor (shift %g): %s", shifts[s], ev_error_message());
+        ev_sparse_solve(K, b, x);
+        ev_sparse_mul(K, x, y);
+        double res = 0, nb = 0;
+        for (int i = 0; i < m; i++) {
+            double d = y[i] + shifts[s] * x[i] - b[i];
+            res += d * d;
+            nb += b[i] * b[i];
+        }
+        res = sqrt(res / nb);
+        fprintf(stderr, "sparse: m %d, nnz(A) %zu, nnz(L) %zu, shift %g: residual %.2g\n", m, ev_sparse_nnz(K),
+                ev_sparse_nnz_L(K), shifts[s], res);
+        CHECK(res <= 1e-12, "solve residual %.3g (shift %g)", res, shifts[s]);
+    }
+    ev_sparse_add(K, 7, 7, -3.0 * rowsum[7] - 5.0);
+    CHECK(ev_sparse_factor(K, 0.0) == EV_ENOCONV, "an indefinite matrix was factored");
+    free(share);
+    free(rowsum);
+    free(b);
+    free(x);
+    free(y);
+    gsl_rng_free(r);
+    ev_sparse_free(K);
+}
+
+/* gradient of the model at (pos, h): g [2nv], *gh */
+static void grad(const ev_tissue *t, const ev_vae_params *vp, const ev_projected_params *pp, const double *pos,
+                 double h, double *g, double *gh)
+{
+    if (vp) ev_vae_energy(vp, t, pos, NULL, h, g, NULL, gh, NULL);
+    else {
+        ev_projected_energy(pp, t, pos, g);
+        *gh = 0;
+    }
+}
+
+static void test_fd(const char *name, const ev_tissue *t, const ev_vae_params *vp, const ev_projected_params *pp,
+                    double h)
+{
+    const int m = 2 * t->nv, nu = m + (vp ? 1 : 0);
+    ev_sparse *K = ev_hessian_pattern(t);
+    double *hcol = calloc(m, sizeof *hcol), hh = 0;
+    ev_hessian_eval(t, vp, pp, t->pos, h, K, vp ? hcol : NULL, vp ? &hh : NULL);
+    double *x = malloc(m * sizeof *x), *gp = malloc(m * sizeof *gp), *gm = malloc(m * sizeof *gm);
+    double scale = 0, maxerr = 0;
+    for (int i = 0; i < m; i++) scale = fmax(scale, fabs(ev_sparse_get(K, i, i)));
+    const double eps = 1e-6;
+    for (int j = 0; j < nu; j++) {
+        double ghp, ghm, hp = h, hm = h;
+        memcpy(x, t->pos, m * sizeof *x);
+        if (j < m) x[j] += eps;
+        else hp += eps;
+        grad(t, vp, pp, x, hp, gp, &ghp);
+        if (j < m) x[j] -= 2 * eps;
+        else hm -= eps;
+        grad(t, vp, pp, x, hm, gm, &ghm);
+        for (int i = 0; i <= m; i++) {
+            if (i == m && !vp) continue;
+            double fd = i < m ? (gp[i] - gm[i]) / (2 * eps) : (ghp - ghm) / (2 * eps);
+            double an = (i < m && j < m) ? ev_sparse_get(K, i, j) : (i < m) ? hcol[i] : (j < m) ? hcol[j] : hh;
+            double err = fabs(fd - an) / fmax(1.0, scale);
+            if (err > maxerr) maxerr = err;
+            CHECK(err <= 1e-6, "%s: H[%d][%d] FD %.10g analytic %.10g", name, i, j, fd, an);
+        }
+    }
+    fprintf(stderr, "%s: Hessian vs FD of the gradient: max error %.2g (relative to max|diag| %.3g)\n", name, maxerr,
+            scale);
+    free(x);
+    free(gp);
+    free(gm);
+    free(hcol);
+    ev_sparse_free(K);
+}
+
+int main(void)
+{
+    ev_tissue *t = rx_disordered(6, 6, 0.12, 0.0, 0.37, 0.61, 5);
+    CHECK(ev_tissue_validate(t) == EV_OK, "tissue invalid: %s", ev_error_message());
+    if (!t->edge_v) ev_tissue_build_edges(t);
+    /* at a non-unit mean area, so that no term vanishes */
+    for (int i = 0; i < 2 * t->nv; i++) t->pos[i] *= 0.93;
+    t->box[0] *= 0.93;
+    t->box[1] *= 0.93;
+    test_sparse(t);
+    ev_vae_params vp = {.S0 = 5.8, .gamma = 0.4, .kV = 100, .kh = 0.7, .h0 = 1.3, .kP = 0.8, .L0 = 3.5};
+    test_fd("vae (all terms)", t, &vp, NULL, 1.1);
+    ev_vae_params v0 = {.S0 = 5.7, .gamma = -0.3, .kV = 10, .h0 = 1};
+    test_fd("vae (kV, S0, gamma)", t, &v0, NULL, 0.8);
+    ev_projected_params pp = {.kA = 100, .p0 = 3.75};
+    test_fd("projected", t, NULL, &pp, 0);
+    ev_tissue_free(t);
+    return ev_test_finish("test_hessian");
+}
