@@ -1,10 +1,33 @@
-/* ev_ape — see ev_ape.h. */
+/* ev_ape — see ev_ape.h.
+ *
+ * Each pass has a scalar element function (the reference, used for the
+ * remainders and on processors without SIMD) and, on x86-64, SSE2 (always
+ * present there) and AVX2 (chosen at run time) loops that perform exactly
+ * the same IEEE operations lane by lane. */
 #include "ev_ape.h"
 
 #include "ev_error.h"
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
+
+#if defined(__x86_64__) && defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
+#define APE_X86 1
+#include <immintrin.h>
+#else
+#define APE_X86 0
+#endif
+
+#define S EV_MAX_SIDES
+#define SIDE_BLOCK (S * 12) /* doubles per block of 4 cells */
+
+/* Offset of side j of cell c in the side table (x entry; y at +4, l at +8). */
+static inline int side_offset(int c, int j) { return ((c >> 2) * S + j) * 12 + (c & 3); }
+
+static inline int nblocks(int nc) { return (nc + 3) / 4; }
+
+/* ---- scalar element functions ---- */
 
 /* Minimum image of one component; a single branch when |x| < 1.5 L (wrapped
  * positions), the general formula otherwise. */
@@ -21,52 +44,276 @@ static inline double min_image1(double x, double L)
     return x;
 }
 
-void ev_ape_edge_vector1(const ev_tissue *t, const double *p, int e, double *d, double *len)
+/* Side-table entries of edge e: (d, l) for its left cell, (-d, l) for its right. */
+static inline void side_store(ev_ape_work *w, int e, double dx, double dy, double l)
+{
+    double *s = w->side;
+    int qp = w->slot[2 * e], qn = w->slot[2 * e + 1];
+    s[qp] = dx;
+    s[qp + 4] = dy;
+    s[qp + 8] = l;
+    s[qn] = -dx;
+    s[qn + 4] = -dy;
+    s[qn + 8] = l;
+}
+
+void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, int e)
 {
     int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
     double dx = min_image1(p[2 * b] - p[2 * a], t->box[0]);
     double dy = min_image1(p[2 * b + 1] - p[2 * a + 1], t->box[1]);
-    d[2 * e] = dx;
-    d[2 * e + 1] = dy;
-    len[e] = sqrt(dx * dx + dy * dy);
+    double l = sqrt(dx * dx + dy * dy);
+    w->d[2 * e] = dx;
+    w->d[2 * e + 1] = dy;
+    w->len[e] = l;
+    side_store(w, e, dx, dy, l);
 }
 
-void ev_ape_edge_vectors(const ev_tissue *t, const double *p, double *d, double *len)
+/* Area and perimeter of cell c from its side-table row. */
+static inline void cell1(const ev_ape_work *w, int c, int n)
 {
-    const double Lx = t->box[0], Ly = t->box[1];
+    const double *s = w->side + side_offset(c, 0);
+    double X = 0.0, Y = 0.0, A = 0.0, P = 0.0;
+    for (int j = 0; j < n; j++, s += 12) {
+        double sx = s[0], sy = s[4];
+        A += X * sy - Y * sx;
+        X += sx;
+        Y += sy;
+        P += s[8];
+    }
+    w->area[c] = 0.5 * A;
+    w->perim[c] = P;
+}
+
+/* Constants of pass 3, computed once per call exactly as the formulas say. */
+typedef struct grad_const {
+    double kAh;  /* (2 kA) / 2: c_L - c_R over 2 = kAh (A_L - A_R) */
+    double P02;  /* 2 P0 */
+} grad_const;
+
+static inline grad_const grad_const_make(const ev_ape_params *par)
+{
+    grad_const k;
+    double kA2 = 2.0 * par->kA;
+    k.kAh = 0.5 * kA2;
+    k.P02 = 2.0 * par->P0;
+    return k;
+}
+
+/* Pass 3 for edge e. */
+static inline void contrib1(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w, int e)
+{
+    int cl = t->edge_c[2 * e], cr = t->edge_c[2 * e + 1];
+    double T = 2.0 * (w->perim[cl] + w->perim[cr] - k->P02);
+    if (tension) T += tension[e];
+    double ca = k->kAh * (w->area[cl] - w->area[cr]); /* (c_L - c_R)/2 */
+    double dx = w->d[2 * e], dy = w->d[2 * e + 1], l = w->len[e];
+    double s = l > 0.0 ? T / l : 0.0;
+    double ux = s * dx, uy = s * dy;    /* T u */
+    double rx = ca * dy, ry = -ca * dx; /* (c_L - c_R)/2 rot(d) */
+    double *g = w->contrib + 4 * (size_t)e;
+    g[0] = rx - ux;
+    g[1] = ry - uy;
+    g[2] = rx + ux;
+    g[3] = ry + uy;
+}
+
+/* Pass 4 for vertex v: its gradient (gx, gy). */
+static inline void vertex1(const ev_ape_work *w, int v, double *gx, double *gy)
+{
+    double x = 0.0, y = 0.0;
+    for (int k = w->vh_off[v]; k < w->vh_off[v + 1]; k++) {
+        const double *g = w->contrib + w->vh[k];
+        x += g[0];
+        y += g[1];
+    }
+    *gx = x;
+    *gy = y;
+}
+
+static inline double wrap_once(double x, double L)
+{
+    if (x < 0) x += L;
+    else if (x >= L) x -= L;
+    return x;
+}
+
+/* ---- x86-64 kernels ---- */
+#if APE_X86
+
+/* Minimum image of a (dx, dy) pair: the first correction (+-L) without a
+ * branch; the general formula for components still outside (rare). */
+static inline __m128d min_image2(__m128d d, __m128d L, __m128d H, __m128d NH, __m128d NL, const double box[2])
+{
+    __m128d o = _mm_or_pd(_mm_and_pd(_mm_cmpgt_pd(d, H), L), _mm_and_pd(_mm_cmplt_pd(d, NH), NL));
+    d = _mm_sub_pd(d, o); /* x - L, x - (-L) = x + L, or x - 0 = x */
+    if (__builtin_expect(_mm_movemask_pd(_mm_or_pd(_mm_cmpgt_pd(d, H), _mm_cmplt_pd(d, NH))), 0)) {
+        double v[2];
+        _mm_storeu_pd(v, d);
+        for (int i = 0; i < 2; i++)
+            if (v[i] > 0.5 * box[i] || v[i] < -0.5 * box[i]) v[i] -= box[i] * nearbyint(v[i] / box[i]);
+        d = _mm_loadu_pd(v);
+    }
+    return d;
+}
+
+/* Side-table entries of edge e from lane `hi` of a length pair. */
+static inline void side_store2(double *s, const int *slot, int e, __m128d d, __m128d l, int hi)
+{
+    const __m128d sign = _mm_set1_pd(-0.0);
+    int qp = slot[2 * e], qn = slot[2 * e + 1];
+    __m128d nd = _mm_xor_pd(d, sign);
+    _mm_storel_pd(s + qp, d);
+    _mm_storeh_pd(s + qp + 4, d);
+    _mm_storel_pd(s + qn, nd);
+    _mm_storeh_pd(s + qn + 4, nd);
+    if (hi) {
+        _mm_storeh_pd(s + qp + 8, l);
+        _mm_storeh_pd(s + qn + 8, l);
+    } else {
+        _mm_storel_pd(s + qp + 8, l);
+        _mm_storel_pd(s + qn + 8, l);
+    }
+}
+
+/* Append the edges in [e0, e1) with len < lth to the list. */
+static int list_short(const double *len, int e0, int e1, double lth, int *list, int n)
+{
+    for (int e = e0; e < e1; e++)
+        if (len[e] < lth) list[n++] = e;
+    return n;
+}
+
+/* Edges [0, ne rounded down to even): vectors, lengths, side table, short list. */
+static int edges_sse2(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist, int *nshort)
+{
     const int *ev = t->edge_v;
-    for (int e = 0; e < t->ne; e++) {
-        int a = ev[2 * e], b = ev[2 * e + 1];
-        double dx = min_image1(p[2 * b] - p[2 * a], Lx);
-        double dy = min_image1(p[2 * b + 1] - p[2 * a + 1], Ly);
-        d[2 * e] = dx;
-        d[2 * e + 1] = dy;
-        len[e] = sqrt(dx * dx + dy * dy);
+    const __m128d L = _mm_loadu_pd(t->box), H = _mm_mul_pd(_mm_set1_pd(0.5), L);
+    const __m128d NH = _mm_sub_pd(_mm_setzero_pd(), H), NL = _mm_sub_pd(_mm_setzero_pd(), L);
+    const __m128d LT = _mm_set1_pd(lth);
+    double *restrict d = w->d, *restrict len = w->len, *restrict side = w->side;
+    const int *restrict slot = w->slot;
+    int e = 0, ns = *nshort, ne = t->ne;
+    unsigned m = 0;
+    for (; e + 1 < ne; e += 2) {
+        const int *v = ev + 2 * e;
+        __m128d d0 = _mm_sub_pd(_mm_loadu_pd(p + 2 * v[1]), _mm_loadu_pd(p + 2 * v[0]));
+        __m128d d1 = _mm_sub_pd(_mm_loadu_pd(p + 2 * v[3]), _mm_loadu_pd(p + 2 * v[2]));
+        d0 = min_image2(d0, L, H, NH, NL, t->box);
+        d1 = min_image2(d1, L, H, NH, NL, t->box);
+        __m128d q0 = _mm_mul_pd(d0, d0), q1 = _mm_mul_pd(d1, d1);
+        __m128d l = _mm_sqrt_pd(_mm_add_pd(_mm_unpacklo_pd(q0, q1), _mm_unpackhi_pd(q0, q1)));
+        _mm_storeu_pd(d + 2 * e, d0);
+        _mm_storeu_pd(d + 2 * e + 2, d1);
+        _mm_storeu_pd(len + e, l);
+        side_store2(side, slot, e, d0, l, 0);
+        side_store2(side, slot, e + 1, d1, l, 1);
+        m |= (unsigned)_mm_movemask_pd(_mm_cmplt_pd(l, LT)) << (e & 31);
+        if ((e & 31) == 30 && m) { /* short edges among the last 32 */
+            if (shortlist) ns = list_short(len, e - 30, e + 2, lth, shortlist, ns);
+            m = 0;
+        }
+    }
+    if (m && shortlist) ns = list_short(len, e & ~31, e, lth, shortlist, ns);
+    *nshort = ns;
+    return e;
+}
+
+/* Cells in pairs (half blocks). Returns the first cell not done. */
+static int cells_sse2(const ev_tissue *t, ev_ape_work *w)
+{
+    const __m128d half = _mm_set1_pd(0.5);
+    int c = 0;
+    for (; c + 1 < t->nc; c += 2) {
+        int n0 = t->cell_n[c], n1 = t->cell_n[c + 1], n = n0 > n1 ? n0 : n1;
+        const double *s = w->side + side_offset(c, 0);
+        __m128d X = _mm_setzero_pd(), Y = X, A = X, P = X;
+        for (int j = 0; j < n; j++, s += 12) {
+            __m128d sx = _mm_loadu_pd(s), sy = _mm_loadu_pd(s + 4);
+            A = _mm_add_pd(A, _mm_sub_pd(_mm_mul_pd(X, sy), _mm_mul_pd(Y, sx)));
+            X = _mm_add_pd(X, sx);
+            Y = _mm_add_pd(Y, sy);
+            P = _mm_add_pd(P, _mm_loadu_pd(s + 8));
+        }
+        _mm_storeu_pd(w->area + c, _mm_mul_pd(half, A));
+        _mm_storeu_pd(w->perim + c, P);
+    }
+    return c;
+}
+
+/* Pass 3 for edge pairs. Returns the first edge not done. */
+static int contrib_sse2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
+{
+    const int *ec = t->edge_c;
+    const double *area = w->area, *perim = w->perim;
+    const __m128d two = _mm_set1_pd(2.0), P02 = _mm_set1_pd(k->P02), kAh = _mm_set1_pd(k->kAh);
+    const __m128d zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+    int e = 0;
+    for (; e + 1 < t->ne; e += 2) {
+        const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 */
+        __m128d pl = _mm_set_pd(perim[c[2]], perim[c[0]]), pr = _mm_set_pd(perim[c[3]], perim[c[1]]);
+        __m128d al = _mm_set_pd(area[c[2]], area[c[0]]), ar = _mm_set_pd(area[c[3]], area[c[1]]);
+        __m128d T = _mm_mul_pd(two, _mm_sub_pd(_mm_add_pd(pl, pr), P02));
+        if (tension) T = _mm_add_pd(T, _mm_loadu_pd(tension + e));
+        __m128d ca = _mm_mul_pd(kAh, _mm_sub_pd(al, ar));
+        __m128d d0 = _mm_loadu_pd(w->d + 2 * e), d1 = _mm_loadu_pd(w->d + 2 * e + 2);
+        __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
+        __m128d l = _mm_loadu_pd(w->len + e);
+        __m128d s = _mm_and_pd(_mm_div_pd(T, l), _mm_cmpgt_pd(l, zero));
+        __m128d ux = _mm_mul_pd(s, dx), uy = _mm_mul_pd(s, dy);
+        __m128d rx = _mm_mul_pd(ca, dy), ry = _mm_mul_pd(_mm_xor_pd(ca, sign), dx);
+        __m128d tx = _mm_sub_pd(rx, ux), ty = _mm_sub_pd(ry, uy), hx = _mm_add_pd(rx, ux), hy = _mm_add_pd(ry, uy);
+        double *g = w->contrib + 4 * (size_t)e;
+        _mm_storeu_pd(g, _mm_unpacklo_pd(tx, ty));
+        _mm_storeu_pd(g + 2, _mm_unpacklo_pd(hx, hy));
+        _mm_storeu_pd(g + 4, _mm_unpackhi_pd(tx, ty));
+        _mm_storeu_pd(g + 6, _mm_unpackhi_pd(hx, hy));
+    }
+    return e;
+}
+
+static inline __m128d vertex2(const ev_ape_work *w, int v)
+{
+    __m128d g = _mm_setzero_pd();
+    for (int k = w->vh_off[v]; k < w->vh_off[v + 1]; k++) g = _mm_add_pd(g, _mm_loadu_pd(w->contrib + w->vh[k]));
+    return g;
+}
+
+static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *p, double dt)
+{
+    const __m128d L = _mm_loadu_pd(t->box), DT = _mm_set1_pd(dt), zero = _mm_setzero_pd();
+    for (int v = 0; v < t->nv; v++) {
+        __m128d x = _mm_sub_pd(_mm_loadu_pd(p + 2 * v), _mm_mul_pd(DT, vertex2(w, v)));
+        /* x < 0: x - (-L); x >= L: x - L; else x - 0 */
+        __m128d o = _mm_or_pd(_mm_and_pd(_mm_cmpge_pd(x, L), L), _mm_and_pd(_mm_cmplt_pd(x, zero), _mm_sub_pd(zero, L)));
+        _mm_storeu_pd(p + 2 * v, _mm_sub_pd(x, o));
     }
 }
 
-void ev_ape_cell_geometry(const ev_tissue *t, const double *d, const double *len, double *area,
-                          double *perim)
+#endif /* APE_X86 */
+
+/* ---- passes ---- */
+
+int ev_ape_edge_vectors(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist)
 {
-    const int *restrict edge_c = t->edge_c;
-    for (int c = 0; c < t->nc; c++) {
-        const int *ce = t->cell_e + (size_t)c * EV_MAX_SIDES;
-        int n = t->cell_n[c];
-        double X = 0.0, Y = 0.0, A = 0.0, P = 0.0;
-        for (int j = 0; j < n; j++) {
-            int e = ce[j];
-            /* +1 when c traverses e tail->head; computed without a branch,
-             * since the orientation is a coin flip the predictor cannot learn */
-            double sg = (double)(2 * (edge_c[2 * e] == c) - 1);
-            double sx = sg * d[2 * e], sy = sg * d[2 * e + 1];
-            A += X * sy - Y * sx;
-            X += sx;
-            Y += sy;
-            P += len[e];
-        }
-        area[c] = 0.5 * A;
-        perim[c] = P;
+    int e = 0, ns = 0;
+#if APE_X86
+    e = edges_sse2(t, p, w, lth, shortlist, &ns);
+#endif
+    for (; e < t->ne; e++) {
+        ev_ape_edge_vector1(t, p, w, e);
+        if (shortlist && w->len[e] < lth) shortlist[ns++] = e;
     }
+    return ns;
+}
+
+void ev_ape_cell_geometry(const ev_tissue *t, ev_ape_work *w)
+{
+    int c = 0;
+#if APE_X86
+    c = cells_sse2(t, w);
+#endif
+    for (; c < t->nc; c++) cell1(w, c, t->cell_n[c]);
 }
 
 double ev_ape_energy_geom(const ev_tissue *t, const ev_ape_params *par, const double *tension,
@@ -82,40 +329,57 @@ double ev_ape_energy_geom(const ev_tissue *t, const ev_ape_params *par, const do
     return E;
 }
 
-void ev_ape_gradient_geom(const ev_tissue *t, const ev_ape_params *par, const double *tension,
-                          const double *d, const double *len, const double *area,
-                          const double *perim, double *grad)
+static void contributions(const ev_tissue *t, const ev_ape_params *par, const double *tension, ev_ape_work *w)
 {
-    const double kA2 = 2.0 * par->kA, P0 = par->P0;
-    for (int v = 0; v < 2 * t->nv; v++) grad[v] = 0.0;
-    for (int e = 0; e < t->ne; e++) {
-        int cl = t->edge_c[2 * e], cr = t->edge_c[2 * e + 1];
-        int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
-        double T = 2.0 * (perim[cl] + perim[cr] - 2.0 * P0);
-        if (tension) T += tension[e];
-        double ca = 0.5 * kA2 * (area[cl] - area[cr]); /* (c_L - c_R)/2 */
-        double dx = d[2 * e], dy = d[2 * e + 1], l = len[e];
-        double s = l > 0.0 ? T / l : 0.0;
-        double ux = s * dx, uy = s * dy;     /* T u */
-        double rx = ca * dy, ry = -ca * dx;  /* (c_L - c_R)/2 rot(d) */
-        grad[2 * a] += rx - ux;
-        grad[2 * a + 1] += ry - uy;
-        grad[2 * b] += rx + ux;
-        grad[2 * b + 1] += ry + uy;
-    }
+    grad_const k = grad_const_make(par);
+    int e = 0;
+#if APE_X86
+    e = contrib_sse2(t, &k, tension, w);
+#endif
+    for (; e < t->ne; e++) contrib1(t, &k, tension, w, e);
 }
+
+void ev_ape_gradient(const ev_tissue *t, const ev_ape_params *par, const double *tension, ev_ape_work *w,
+                     double *grad)
+{
+    contributions(t, par, tension, w);
+    for (int v = 0; v < t->nv; v++) vertex1(w, v, grad + 2 * v, grad + 2 * v + 1);
+}
+
+void ev_ape_descend(const ev_tissue *t, const ev_ape_params *par, const double *tension, ev_ape_work *w,
+                    double *p, double dt)
+{
+    contributions(t, par, tension, w);
+#if APE_X86
+    descend_sse2(t, w, p, dt);
+#else
+    for (int v = 0; v < t->nv; v++) {
+        double gx, gy;
+        vertex1(w, v, &gx, &gy);
+        p[2 * v] = wrap_once(p[2 * v] - dt * gx, t->box[0]);
+        p[2 * v + 1] = wrap_once(p[2 * v + 1] - dt * gy, t->box[1]);
+    }
+#endif
+}
+
+/* ---- workspace and topology tables ---- */
 
 ev_ape_work *ev_ape_work_alloc(int ne, int nc)
 {
     ev_ape_work *w = calloc(1, sizeof *w);
-    if (!w) goto fail;
+    if (!w || ne < 0 || nc < 0) goto fail;
     w->ne = ne;
     w->nc = nc;
-    w->d = malloc(((size_t)ne * 2 + 1) * sizeof *w->d);
-    w->len = malloc(((size_t)ne + 1) * sizeof *w->len);
-    w->area = malloc(((size_t)nc + 1) * sizeof *w->area);
-    w->perim = malloc(((size_t)nc + 1) * sizeof *w->perim);
-    if (!w->d || !w->len || !w->area || !w->perim) goto fail;
+    size_t nc4 = 4 * (size_t)nblocks(nc);
+    w->d = calloc((size_t)ne * 2 + 2, sizeof *w->d);
+    w->len = calloc((size_t)ne + 1, sizeof *w->len);
+    w->area = calloc(nc4 + 1, sizeof *w->area);
+    w->perim = calloc(nc4 + 1, sizeof *w->perim);
+    w->side = calloc((size_t)nblocks(nc) * SIDE_BLOCK + 1, sizeof *w->side);
+    w->slot = calloc((size_t)ne * 2 + 1, sizeof *w->slot);
+    w->contrib = calloc((size_t)ne * 4 + 4, sizeof *w->contrib);
+    w->vh = calloc((size_t)ne * 2 + 1, sizeof *w->vh);
+    if (!w->d || !w->len || !w->area || !w->perim || !w->side || !w->slot || !w->contrib || !w->vh) goto fail;
     return w;
 fail:
     ev_ape_work_free(w);
@@ -130,18 +394,85 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w->len);
     free(w->area);
     free(w->perim);
+    free(w->side);
+    free(w->slot);
+    free(w->contrib);
+    free(w->vh_off);
+    free(w->vh);
     free(w);
+}
+
+/* Slots of cell c's sides; its side-table row beyond its sides cleared. */
+static void set_slots(ev_ape_work *w, const ev_tissue *t, int c)
+{
+    int n = t->cell_n[c];
+    const int *ce = t->cell_e + (size_t)c * S;
+    for (int j = 0; j < S; j++) {
+        int q = side_offset(c, j);
+        if (j < n) w->slot[2 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 1)] = q;
+        else w->side[q] = w->side[q + 4] = w->side[q + 8] = 0.0;
+    }
+}
+
+void ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells)
+{
+    /* all slots first: an edge's entries go to both of its cells */
+    for (int i = 0; i < ncells; i++) set_slots(w, t, cells[i]);
+    for (int i = 0; i < ncells; i++) {
+        const int *ce = t->cell_e + (size_t)cells[i] * S;
+        for (int j = 0; j < t->cell_n[cells[i]]; j++) {
+            int e = ce[j];
+            side_store(w, e, w->d[2 * e], w->d[2 * e + 1], w->len[e]);
+        }
+    }
+}
+
+void ev_ape_work_rebind_vertices(ev_ape_work *w, const ev_tissue *t, const int *verts, int nverts)
+{
+    for (int i = 0; i < nverts; i++) {
+        int v = verts[i], k0 = w->vh_off[v], deg = t->vert_deg[v];
+        const int *ve = t->vert_e + (size_t)v * EV_MAX_DEGREE;
+        int *h = w->vh + k0;
+        for (int k = 0; k < deg; k++) { /* insertion sort by edge index */
+            int e = ve[k], code = 4 * e + (t->edge_v[2 * e] == v ? 0 : 2), m = k;
+            while (m > 0 && h[m - 1] > code) {
+                h[m] = h[m - 1];
+                m--;
+            }
+            h[m] = code;
+        }
+    }
+}
+
+int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t)
+{
+    if (!t->edge_v || w->ne < t->ne || w->nc < t->nc)
+        return ev_error_set(EV_EINVAL, "APE workspace does not fit the tissue (or edges not built)");
+    for (int e = 0; e < t->ne; e++)
+        if (t->edge_c[2 * e] == t->edge_c[2 * e + 1])
+            return ev_error_set(EV_ETOPOLOGY, "edge %d has cell %d on both sides", e, t->edge_c[2 * e]);
+    if (w->nv < t->nv || !w->vh_off) {
+        int *o = realloc(w->vh_off, ((size_t)t->nv + 1) * sizeof *o);
+        if (!o) return ev_error_set(EV_ENOMEM, "out of memory for the APE vertex lists (%d vertices)", t->nv);
+        w->vh_off = o;
+    }
+    w->nv = t->nv;
+    w->vh_off[0] = 0;
+    for (int v = 0; v < t->nv; v++) w->vh_off[v + 1] = w->vh_off[v] + t->vert_deg[v];
+    if (w->vh_off[t->nv] != 2 * t->ne)
+        return ev_error_set(EV_ETOPOLOGY, "vertex degrees add up to %d, not twice the %d edges", w->vh_off[t->nv], t->ne);
+    memset(w->side, 0, (size_t)nblocks(w->nc) * SIDE_BLOCK * sizeof *w->side);
+    for (int c = 0; c < t->nc; c++) set_slots(w, t, c); /* entries: by the edge pass */
+    for (int v = 0; v < t->nv; v++) ev_ape_work_rebind_vertices(w, t, &v, 1);
+    return EV_OK;
 }
 
 double ev_ape_energy(const ev_tissue *t, const double *p, const ev_ape_params *par,
                      const double *tension, ev_ape_work *w, double *grad)
 {
-    if (!t->edge_v || w->ne < t->ne || w->nc < t->nc) {
-        ev_error_set(EV_EINVAL, "APE workspace does not fit the tissue (or edges not built)");
-        return NAN;
-    }
-    ev_ape_edge_vectors(t, p, w->d, w->len);
-    ev_ape_cell_geometry(t, w->d, w->len, w->area, w->perim);
-    if (grad) ev_ape_gradient_geom(t, par, tension, w->d, w->len, w->area, w->perim, grad);
+    if (ev_ape_work_bind(w, t)) return NAN;
+    ev_ape_edge_vectors(t, p, w, 0.0, NULL);
+    ev_ape_cell_geometry(t, w);
+    if (grad) ev_ape_gradient(t, par, tension, w, grad);
     return ev_ape_energy_geom(t, par, tension, w->len, w->area, w->perim);
 }

@@ -7,17 +7,35 @@
  * periodic box (cells may straddle the boundary: every side is the minimum
  * image of its end points' difference).
  *
- * The evaluation is organised per edge, once per call:
- *   1. edge vectors d_e = minimg(r_head - r_tail) and lengths l_e;
- *   2. cell areas (shoelace on the cumulated side vectors) and perimeters
- *      (sums of l_e) from the edge vectors, no per-cell unwrap;
- *   3. the gradient, scattered edge by edge. Writing c_k = 2 kA (A_k - 1) and
+ * The evaluation is organised in four passes over contiguous arrays:
+ *   1. edges: d_e = minimg(r_head - r_tail), l_e = |d_e|; each edge also
+ *      writes (d_e, l_e) into the side slot of its left cell and (-d_e, l_e)
+ *      into that of its right cell (the cell-side table below);
+ *   2. cells: areas (shoelace on the cumulated side vectors, from the cell's
+ *      first vertex) and perimeters (sums of l_e) from the side table, four
+ *      cells side by side;
+ *   3. edges: with c_k = 2 kA (A_k - 1) and
  *      T_e = dgamma_e + 2 (P_L - P0) + 2 (P_R - P0) (L, R = cells left and
- *      right of e), with u_e = d_e / l_e and rot(d) = (d_y, -d_x):
- *          dE/dr_tail += -T_e u_e + (c_L - c_R)/2 rot(d_e)
- *          dE/dr_head += +T_e u_e + (c_L - c_R)/2 rot(d_e)
+ *      right of e), u_e = d_e / l_e and rot(d) = (d_y, -d_x), the edge's
+ *      contributions
+ *          to its tail: -T_e u_e + (c_L - c_R)/2 rot(d_e)
+ *          to its head: +T_e u_e + (c_L - c_R)/2 rot(d_e)
  *      which is sum_k c_k dA_k/dr + 2 (P_k - P0) dP_k/dr + dgamma dl/dr
- *      regrouped by edge (a side's shoelace term moves both its end points).
+ *      regrouped by edge (a side's shoelace term moves both its end points);
+ *   4. vertices: dE/dr_v = sum of the contributions of v's edges, added in
+ *      increasing edge index (so the sums do not depend on the pass order).
+ * Every floating-point operation and the order of every sum are fixed by
+ * these formulas (no reassociation, no fused multiply-add), so the SIMD
+ * kernels (SSE2 on x86-64, AVX2 where the processor has it) and the scalar
+ * ones give the same bits.
+ *
+ * Cell-side table: side[((c/4) EV_MAX_SIDES + j) 12 + q 4 + c%4], q = 0, 1,
+ * 2 for x, y, length of side j (vertex j -> j+1) of cell c; zero beyond the
+ * cell's sides. slot[2e] / slot[2e+1] give the offsets (q = 0) of edge e's
+ * entries for its left / right cell. Both, and the per-vertex incidence lists
+ * (vh_off, vh), are derived from the tissue's edge arrays by
+ * ev_ape_work_bind and repaired after a T1 by ev_ape_work_rebind_cells /
+ * _vertices.
  *
  * Requires the tissue's derived edge arrays (ev_tissue_build_edges). Arrays:
  * d[ne][2], len[ne], area[nc], perim[nc], grad[nv][2], tension[ne] (NULL = 0). */
@@ -31,38 +49,63 @@ typedef struct ev_ape_params {
     double P0; /* preferred perimeter (paper: 3.72) */
 } ev_ape_params;
 
-/* Edge vectors and lengths from positions p ([nv][2]). Exact minimum image for
- * any positions; fastest when positions are wrapped into the box. */
-void ev_ape_edge_vectors(const ev_tissue *t, const double *p, double *d, double *len);
-
-/* Recompute edge e's vector and length only (after a local change). */
-void ev_ape_edge_vector1(const ev_tissue *t, const double *p, int e, double *d, double *len);
-
-/* Cell areas (signed, positive counter-clockwise) and perimeters from the edge
- * vectors and lengths. */
-void ev_ape_cell_geometry(const ev_tissue *t, const double *d, const double *len, double *area,
-                          double *perim);
-
-/* Energy from geometry already computed (tension may be NULL). */
-double ev_ape_energy_geom(const ev_tissue *t, const ev_ape_params *par, const double *tension,
-                          const double *len, const double *area, const double *perim);
-
-/* Gradient dE/dr ([nv][2], overwritten) from geometry already computed. */
-void ev_ape_gradient_geom(const ev_tissue *t, const ev_ape_params *par, const double *tension,
-                          const double *d, const double *len, const double *area,
-                          const double *perim, double *grad);
-
-/* Scratch arrays for the one-call interface; sized for ne edges, nc cells. */
+/* Scratch and topology tables for ne edges, nc cells (and, once bound, nv
+ * vertices). Owned arrays; sizes rounded up to whole SIMD blocks. */
 typedef struct ev_ape_work {
-    int ne, nc;
-    double *d, *len, *area, *perim;
+    int ne, nc;       /* capacity [edges], [cells] */
+    int nv;           /* vertices the incidence lists were made for (0: none yet) */
+    double *d;        /* [ne][2] edge vectors */
+    double *len;      /* [ne] edge lengths */
+    double *area;     /* [nc] signed cell areas */
+    double *perim;    /* [nc] cell perimeters */
+    double *side;     /* cell-side table (see above) */
+    int *slot;        /* [ne][2] offsets into side */
+    double *contrib;  /* [ne][4] gradient contributions: tail (x, y), head (x, y) */
+    int *vh_off;      /* [nv + 1] start of each vertex's list in vh */
+    int *vh;          /* [2 ne] 4 e (v is e's tail) or 4 e + 2 (head), increasing e */
 } ev_ape_work;
 
 ev_ape_work *ev_ape_work_alloc(int ne, int nc); /* NULL on failure (message set) */
 void ev_ape_work_free(ev_ape_work *w);          /* NULL is a no-op */
 
+/* Derive the side slots and vertex incidence lists from t (edges built) and
+ * clear the side table. EV_EINVAL if w does not fit t, EV_ETOPOLOGY if an
+ * edge has the same cell on both sides, EV_ENOMEM. */
+int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t);
+/* After a topology change (T1) confined to the listed cells / vertices:
+ * rebuild their slots (the side entries of those cells are rewritten from
+ * w->d and w->len, the rest of each row cleared) / incidence lists. */
+void ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells);
+void ev_ape_work_rebind_vertices(ev_ape_work *w, const ev_tissue *t, const int *verts, int nverts);
+
+/* Pass 1 for all edges from positions p ([nv][2]): w->d, w->len, side table.
+ * If shortlist is not NULL, the edges with l_e < lth are listed there in
+ * increasing order and their number returned (0 otherwise). Exact minimum
+ * image for any positions; fastest when positions are wrapped into the box. */
+int ev_ape_edge_vectors(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist);
+
+/* Pass 1 for edge e only (after a local change). */
+void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, int e);
+
+/* Pass 2: w->area, w->perim from the side table. */
+void ev_ape_cell_geometry(const ev_tissue *t, ev_ape_work *w);
+
+/* Energy from geometry already computed (tension may be NULL). */
+double ev_ape_energy_geom(const ev_tissue *t, const ev_ape_params *par, const double *tension,
+                          const double *len, const double *area, const double *perim);
+
+/* Passes 3 and 4: the gradient dE/dr ([nv][2], overwritten). */
+void ev_ape_gradient(const ev_tissue *t, const ev_ape_params *par, const double *tension, ev_ape_work *w,
+                     double *grad);
+
+/* Passes 3 and 4 fused with an explicit Euler step: p <- p - dt dE/dr, each
+ * coordinate then wrapped once into [0, L) (x < 0: + L; x >= L: - L). */
+void ev_ape_descend(const ev_tissue *t, const ev_ape_params *par, const double *tension, ev_ape_work *w,
+                    double *p, double dt);
+
 /* Energy at positions p; if grad is not NULL, also the gradient ([nv][2],
- * overwritten). w must fit t (EV_EINVAL otherwise, energy NAN). */
+ * overwritten). Binds w to t first (so any tissue of at most w's sizes).
+ * w must fit t (EV_EINVAL otherwise, energy NAN). */
 double ev_ape_energy(const ev_tissue *t, const double *p, const ev_ape_params *par,
                      const double *tension, ev_ape_work *w, double *grad);
 

@@ -14,8 +14,9 @@
  *   2. for each listed edge, in index order: its length is recomputed (an
  *      earlier T1 in this step may have moved it); if still short, the T1 of
  *      ev_t1 is tried with new length t1_length * t1_threshold; on success the
- *      new edge's tension is set per t1_tension and the five edges at its two
- *      vertices get their vectors recomputed. Each event costs O(1);
+ *      new edge's tension is set per t1_tension, the ev_ape tables of the
+ *      four cells and two vertices involved are rebuilt and the five edges at
+ *      its two vertices get their vectors recomputed. Each event costs O(1);
  *   3. areas, perimeters, gradient at the tensions of time t; positions
  *      updated and wrapped into the box;
  *   4. OU step of every tension with sigma(t) (left point of the step).
@@ -71,7 +72,7 @@ typedef struct ev_integrate {
     ev_tissue *t;          /* owned copy, edges built */
     ev_ou *ou;             /* owned, ou->x[e] is edge e's tension */
     ev_ape_params ape;
-    double *d, *len, *area, *perim, *grad; /* scratch [ne][2], [ne], [nc], [nc], [nv][2] */
+    ev_ape_work *w;        /* owned: geometry scratch and tables, bound to t */
     int *shortlist;        /* [ne] */
     int64_t step;          /* steps done */
     int64_t n_melt, n_quench, n_relax; /* phase lengths [steps] */

@@ -76,15 +76,10 @@ static void set_phases(ev_integrate *g)
 static int alloc_scratch(ev_integrate *g)
 {
     const ev_tissue *t = g->t;
-    g->d = malloc(((size_t)t->ne * 2 + 1) * sizeof *g->d);
-    g->len = malloc(((size_t)t->ne + 1) * sizeof *g->len);
-    g->area = malloc(((size_t)t->nc + 1) * sizeof *g->area);
-    g->perim = malloc(((size_t)t->nc + 1) * sizeof *g->perim);
-    g->grad = malloc(((size_t)t->nv * 2 + 1) * sizeof *g->grad);
     g->shortlist = malloc(((size_t)t->ne + 1) * sizeof *g->shortlist);
-    if (!g->d || !g->len || !g->area || !g->perim || !g->grad || !g->shortlist)
-        return ev_error_set(EV_ENOMEM, "out of memory for the integrator (%d edges)", t->ne);
-    return EV_OK;
+    if (!g->shortlist) return ev_error_set(EV_ENOMEM, "out of memory for the integrator (%d edges)", t->ne);
+    if (!(g->w = ev_ape_work_alloc(t->ne, t->nc))) return EV_ENOMEM;
+    return ev_ape_work_bind(g->w, t);
 }
 
 void ev_integrate_free(ev_integrate *g)
@@ -92,11 +87,7 @@ void ev_integrate_free(ev_integrate *g)
     if (!g) return;
     ev_tissue_free(g->t);
     ev_ou_free(g->ou);
-    free(g->d);
-    free(g->len);
-    free(g->area);
-    free(g->perim);
-    free(g->grad);
+    ev_ape_work_free(g->w);
     free(g->shortlist);
     free(g->h_time);
     free(g->h_sigma);
@@ -144,7 +135,7 @@ ev_integrate *ev_integrate_copy(const ev_integrate *g)
     *c = *g;
     c->t = NULL;
     c->ou = NULL;
-    c->d = c->len = c->area = c->perim = c->grad = NULL;
+    c->w = NULL;
     c->shortlist = NULL;
     c->h_time = c->h_sigma = c->h_energy = c->h_d = NULL;
     c->h_t1 = NULL;
@@ -222,7 +213,7 @@ static void refresh_vertex_edges(ev_integrate *g, int v)
 {
     const ev_tissue *t = g->t;
     const int *ve = t->vert_e + (size_t)v * EV_MAX_DEGREE;
-    for (int k = 0; k < t->vert_deg[v]; k++) ev_ape_edge_vector1(t, t->pos, ve[k], g->d, g->len);
+    for (int k = 0; k < t->vert_deg[v]; k++) ev_ape_edge_vector1(t, t->pos, g->w, ve[k]);
 }
 
 /* Stage 2: T1s on the listed short edges. */
@@ -232,8 +223,11 @@ static void do_t1s(ev_integrate *g, int nshort, double sigma)
     const double lth = g->par.t1_threshold, lnew = g->par.t1_length * lth;
     for (int i = 0; i < nshort; i++) {
         int e = g->shortlist[i];
-        ev_ape_edge_vector1(t, t->pos, e, g->d, g->len);
-        if (!(g->len[e] < lth)) continue;
+        ev_ape_edge_vector1(t, t->pos, g->w, e);
+        if (!(g->w->len[e] < lth)) continue;
+        /* the four cells around e and its end points (labels kept by the T1) */
+        int cells[4] = {t->edge_c[2 * e], t->edge_c[2 * e + 1], -1, -1};
+        int verts[2] = {t->edge_v[2 * e], t->edge_v[2 * e + 1]};
         if (ev_t1_apply(t, e, lnew) != EV_OK) {
             g->t1_refused++;
             continue;
@@ -245,8 +239,12 @@ static void do_t1s(ev_integrate *g, int nshort, double sigma)
         case EV_T1_TENSION_REDRAW: g->ou->x[e] = ev_ou_gaussian(g->ou, sigma); break;
         case EV_T1_TENSION_NEGATE: g->ou->x[e] = -g->ou->x[e]; break;
         }
-        refresh_vertex_edges(g, t->edge_v[2 * e]);
-        refresh_vertex_edges(g, t->edge_v[2 * e + 1]);
+        cells[2] = t->edge_c[2 * e];
+        cells[3] = t->edge_c[2 * e + 1];
+        ev_ape_work_rebind_cells(g->w, t, cells, 4);
+        ev_ape_work_rebind_vertices(g->w, t, verts, 2);
+        refresh_vertex_edges(g, verts[0]);
+        refresh_vertex_edges(g, verts[1]);
     }
 }
 
@@ -256,38 +254,23 @@ int ev_integrate_iterate(ev_integrate *g)
     const double sigma = ev_integrate_sigma(g, g->step);
     const double lth = g->par.t1_threshold;
     /* 1. edge vectors, short-edge list */
-    ev_ape_edge_vectors(t, t->pos, g->d, g->len);
-    int nshort = 0;
-    for (int e = 0; e < t->ne; e++)
-        if (g->len[e] < lth) g->shortlist[nshort++] = e;
+    int nshort = ev_ape_edge_vectors(t, t->pos, g->w, lth, g->shortlist);
     /* 2. T1s */
     if (nshort) do_t1s(g, nshort, sigma);
     /* 3. forces and Euler step */
-    ev_ape_cell_geometry(t, g->d, g->len, g->area, g->perim);
+    ev_ape_cell_geometry(t, g->w);
     if (g->step % g->history_every == 0 && !(g->nhist && g->h_time[g->nhist - 1] == ev_integrate_time(g))) {
-        double E = ev_ape_energy_geom(t, &g->ape, g->ou->x, g->len, g->area, g->perim);
+        double E = ev_ape_energy_geom(t, &g->ape, g->ou->x, g->w->len, g->w->area, g->w->perim);
         int st = history_push(g, E, sigma);
         if (st) return st;
         for (int c = 0; c < t->nc; c++)
-            if (!(g->area[c] > 0))
+            if (!(g->w->area[c] > 0))
                 return ev_error_set(EV_ENOCONV, "integration unstable: cell %d has area %g at t = %g (reduce dt, now %g)",
-                                    c, g->area[c], ev_integrate_time(g), g->par.dt);
+                                    c, g->w->area[c], ev_integrate_time(g), g->par.dt);
     }
-    ev_ape_gradient_geom(t, &g->ape, g->ou->x, g->d, g->len, g->area, g->perim, g->grad);
-    const double dt = g->par.dt, Lx = t->box[0], Ly = t->box[1];
-    double *p = t->pos;
-    const double *gr = g->grad;
-    for (int v = 0; v < t->nv; v++) {
-        double x = p[2 * v] - dt * gr[2 * v], y = p[2 * v + 1] - dt * gr[2 * v + 1];
-        if (x < 0) x += Lx;
-        else if (x >= Lx) x -= Lx;
-        if (y < 0) y += Ly;
-        else if (y >= Ly) y -= Ly;
-        p[2 * v] = x;
-        p[2 * v + 1] = y;
-    }
+    ev_ape_descend(t, &g->ape, g->ou->x, g->w, t->pos, g->par.dt);
     /* 4. tensions */
-    ev_ou_step(g->ou, dt, sigma);
+    ev_ou_step(g->ou, g->par.dt, sigma);
     g->step++;
     return EV_OK;
 }
@@ -307,9 +290,9 @@ int ev_integrate_run(ev_integrate *g, int64_t n, int64_t until)
 
 double ev_integrate_energy(ev_integrate *g)
 {
-    ev_ape_edge_vectors(g->t, g->t->pos, g->d, g->len);
-    ev_ape_cell_geometry(g->t, g->d, g->len, g->area, g->perim);
-    return ev_ape_energy_geom(g->t, &g->ape, g->ou->x, g->len, g->area, g->perim);
+    ev_ape_edge_vectors(g->t, g->t->pos, g->w, 0.0, NULL);
+    ev_ape_cell_geometry(g->t, g->w);
+    return ev_ape_energy_geom(g->t, &g->ape, g->ou->x, g->w->len, g->w->area, g->w->perim);
 }
 
 int ev_integrate_finish(ev_integrate *g)
@@ -524,7 +507,7 @@ int ev_integrate_read_checkpoint(hid_t loc, ev_integrate **out)
             st = ev_error_set(EV_EFORMAT, "checkpoint vertex degrees out of range");
             goto fail_g;
         }
-    if ((st = ev_tissue_validate(t))) goto fail_g;
+    if ((st = ev_tissue_validate(t)) || (st = ev_ape_work_bind(g->w, t))) goto fail_g;
     hsize_t dims[1];
     double *ten = NULL;
     if ((st = ev_h5_read_double(loc, "checkpoint/tension", 1, dims, &ten))) goto fail_g;
