@@ -141,6 +141,13 @@ static inline double wrap_once(double x, double L)
 /* ---- x86-64 kernels ---- */
 #if APE_X86
 
+/* The second stage of min_image1 for a component x already moved by +-L once. */
+static inline double min_image_rest(double x, double L)
+{
+    if (x > 0.5 * L || x < -0.5 * L) x -= L * nearbyint(x / L);
+    return x;
+}
+
 /* Minimum image of a (dx, dy) pair: the first correction (+-L) without a
  * branch; the general formula for components still outside (rare). */
 static inline __m128d min_image2(__m128d d, __m128d L, __m128d H, __m128d NH, __m128d NL, const double box[2])
@@ -150,8 +157,7 @@ static inline __m128d min_image2(__m128d d, __m128d L, __m128d H, __m128d NH, __
     if (__builtin_expect(_mm_movemask_pd(_mm_or_pd(_mm_cmpgt_pd(d, H), _mm_cmplt_pd(d, NH))), 0)) {
         double v[2];
         _mm_storeu_pd(v, d);
-        for (int i = 0; i < 2; i++)
-            if (v[i] > 0.5 * box[i] || v[i] < -0.5 * box[i]) v[i] -= box[i] * nearbyint(v[i] / box[i]);
+        for (int i = 0; i < 2; i++) v[i] = min_image_rest(v[i], box[i]);
         d = _mm_loadu_pd(v);
     }
     return d;
@@ -290,6 +296,133 @@ static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *p, double d
     }
 }
 
+/* ---- AVX2 variants (4 lanes), chosen at run time ---- */
+#define AVX2 __attribute__((target("avx2")))
+
+static int have_avx2(void)
+{
+    static int flag = -1;
+    if (flag < 0) {
+        __builtin_cpu_init();
+        flag = __builtin_cpu_supports("avx2") ? 1 : 0;
+    }
+    return flag;
+}
+
+AVX2 static inline __m256d pair2(const double *p, int i, int j)
+{
+    return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + 2 * i)), _mm_loadu_pd(p + 2 * j), 1);
+}
+
+/* As edges_sse2, four edges per iteration: lanes (x0, y0, x1, y1), (x2, y2, x3, y3). */
+AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist, int *nshort)
+{
+    const int *ev = t->edge_v;
+    const __m256d L = _mm256_setr_pd(t->box[0], t->box[1], t->box[0], t->box[1]);
+    const __m256d H = _mm256_mul_pd(_mm256_set1_pd(0.5), L), zero = _mm256_setzero_pd();
+    const __m256d NH = _mm256_sub_pd(zero, H), NL = _mm256_sub_pd(zero, L), LT = _mm256_set1_pd(lth);
+    double *restrict d = w->d, *restrict len = w->len, *restrict side = w->side;
+    const int *restrict slot = w->slot;
+    int e = 0, ns = *nshort, ne = t->ne;
+    for (; e + 3 < ne; e += 4) {
+        const int *v = ev + 2 * e;
+        __m256d D[2] = {_mm256_sub_pd(pair2(p, v[1], v[3]), pair2(p, v[0], v[2])),
+                        _mm256_sub_pd(pair2(p, v[5], v[7]), pair2(p, v[4], v[6]))};
+        for (int k = 0; k < 2; k++) {
+            __m256d o = _mm256_or_pd(_mm256_and_pd(_mm256_cmp_pd(D[k], H, _CMP_GT_OQ), L),
+                                     _mm256_and_pd(_mm256_cmp_pd(D[k], NH, _CMP_LT_OQ), NL));
+            D[k] = _mm256_sub_pd(D[k], o);
+            __m256d out = _mm256_or_pd(_mm256_cmp_pd(D[k], H, _CMP_GT_OQ), _mm256_cmp_pd(D[k], NH, _CMP_LT_OQ));
+            _mm256_storeu_pd(d + 2 * e + 4 * k, D[k]);
+            if (__builtin_expect(_mm256_movemask_pd(out), 0)) {
+                double *x = d + 2 * e + 4 * k;
+                for (int i = 0; i < 4; i++) x[i] = min_image_rest(x[i], t->box[i & 1]);
+                D[k] = _mm256_loadu_pd(x);
+            }
+        }
+        __m256d q = _mm256_hadd_pd(_mm256_mul_pd(D[0], D[0]), _mm256_mul_pd(D[1], D[1])); /* l0 l2 l1 l3 squared */
+        __m256d l = _mm256_permute4x64_pd(_mm256_sqrt_pd(q), 0xd8);
+        _mm256_storeu_pd(len + e, l);
+        for (int i = 0; i < 4; i++) {
+            int qp = slot[2 * (e + i)], qn = slot[2 * (e + i) + 1];
+            double x = d[2 * (e + i)], y = d[2 * (e + i) + 1], li = len[e + i];
+            side[qp] = x;
+            side[qp + 4] = y;
+            side[qp + 8] = li;
+            side[qn] = -x;
+            side[qn + 4] = -y;
+            side[qn + 8] = li;
+        }
+        int m = _mm256_movemask_pd(_mm256_cmp_pd(l, LT, _CMP_LT_OQ));
+        if (__builtin_expect(m, 0) && shortlist)
+            for (int i = 0; i < 4; i++)
+                if (m & (1 << i)) shortlist[ns++] = e + i;
+    }
+    *nshort = ns;
+    return e;
+}
+
+/* As cells_sse2, one block of four cells per iteration. */
+AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
+{
+    const __m256d half = _mm256_set1_pd(0.5);
+    int c = 0;
+    for (; c + 3 < t->nc; c += 4) {
+        const int *cn = t->cell_n + c;
+        int n01 = cn[0] > cn[1] ? cn[0] : cn[1], n23 = cn[2] > cn[3] ? cn[2] : cn[3], n = n01 > n23 ? n01 : n23;
+        const double *s = w->side + side_offset(c, 0);
+        __m256d X = _mm256_setzero_pd(), Y = X, A = X, P = X;
+        for (int j = 0; j < n; j++, s += 12) {
+            __m256d sx = _mm256_loadu_pd(s), sy = _mm256_loadu_pd(s + 4);
+            A = _mm256_add_pd(A, _mm256_sub_pd(_mm256_mul_pd(X, sy), _mm256_mul_pd(Y, sx)));
+            X = _mm256_add_pd(X, sx);
+            Y = _mm256_add_pd(Y, sy);
+            P = _mm256_add_pd(P, _mm256_loadu_pd(s + 8));
+        }
+        _mm256_storeu_pd(w->area + c, _mm256_mul_pd(half, A));
+        _mm256_storeu_pd(w->perim + c, P);
+    }
+    return c;
+}
+
+/* As contrib_sse2, four edges per iteration in lane order (0, 2, 1, 3), the
+ * order in which unpacking (x0, y0, x1, y1), (x2, y2, x3, y3) leaves them. */
+AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
+{
+    const int *ec = t->edge_c;
+    const double *area = w->area, *perim = w->perim;
+    const __m256d two = _mm256_set1_pd(2.0), P02 = _mm256_set1_pd(k->P02), kAh = _mm256_set1_pd(k->kAh);
+    const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+    double *restrict g = w->contrib;
+    int e = 0;
+    for (; e + 3 < t->ne; e += 4) {
+        const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 cl2 cr2 cl3 cr3 */
+        __m256d pl = _mm256_setr_pd(perim[c[0]], perim[c[4]], perim[c[2]], perim[c[6]]);
+        __m256d pr = _mm256_setr_pd(perim[c[1]], perim[c[5]], perim[c[3]], perim[c[7]]);
+        __m256d al = _mm256_setr_pd(area[c[0]], area[c[4]], area[c[2]], area[c[6]]);
+        __m256d ar = _mm256_setr_pd(area[c[1]], area[c[5]], area[c[3]], area[c[7]]);
+        __m256d T = _mm256_mul_pd(two, _mm256_sub_pd(_mm256_add_pd(pl, pr), P02));
+        if (tension) T = _mm256_add_pd(T, _mm256_permute4x64_pd(_mm256_loadu_pd(tension + e), 0xd8));
+        __m256d ca = _mm256_mul_pd(kAh, _mm256_sub_pd(al, ar));
+        __m256d d01 = _mm256_loadu_pd(w->d + 2 * e), d23 = _mm256_loadu_pd(w->d + 2 * e + 4);
+        __m256d dx = _mm256_unpacklo_pd(d01, d23), dy = _mm256_unpackhi_pd(d01, d23);
+        __m256d l = _mm256_permute4x64_pd(_mm256_loadu_pd(w->len + e), 0xd8);
+        __m256d s = _mm256_and_pd(_mm256_div_pd(T, l), _mm256_cmp_pd(l, zero, _CMP_GT_OQ));
+        __m256d ux = _mm256_mul_pd(s, dx), uy = _mm256_mul_pd(s, dy);
+        __m256d rx = _mm256_mul_pd(ca, dy), ry = _mm256_mul_pd(_mm256_xor_pd(ca, sign), dx);
+        __m256d tx = _mm256_sub_pd(rx, ux), ty = _mm256_sub_pd(ry, uy), hx = _mm256_add_pd(rx, ux), hy = _mm256_add_pd(ry, uy);
+        __m256d t01 = _mm256_unpacklo_pd(tx, ty), h01 = _mm256_unpacklo_pd(hx, hy); /* edges 0, 1 */
+        __m256d t23 = _mm256_unpackhi_pd(tx, ty), h23 = _mm256_unpackhi_pd(hx, hy); /* edges 2, 3 */
+        double *o = g + 4 * (size_t)e;
+        _mm256_storeu_pd(o, _mm256_permute2f128_pd(t01, h01, 0x20));
+        _mm256_storeu_pd(o + 4, _mm256_permute2f128_pd(t01, h01, 0x31));
+        _mm256_storeu_pd(o + 8, _mm256_permute2f128_pd(t23, h23, 0x20));
+        _mm256_storeu_pd(o + 12, _mm256_permute2f128_pd(t23, h23, 0x31));
+    }
+    return e;
+}
+#undef AVX2
+
 #endif /* APE_X86 */
 
 /* ---- passes ---- */
@@ -298,7 +431,7 @@ int ev_ape_edge_vectors(const ev_tissue *t, const double *p, ev_ape_work *w, dou
 {
     int e = 0, ns = 0;
 #if APE_X86
-    e = edges_sse2(t, p, w, lth, shortlist, &ns);
+    e = have_avx2() ? edges_avx2(t, p, w, lth, shortlist, &ns) : edges_sse2(t, p, w, lth, shortlist, &ns);
 #endif
     for (; e < t->ne; e++) {
         ev_ape_edge_vector1(t, p, w, e);
@@ -311,7 +444,7 @@ void ev_ape_cell_geometry(const ev_tissue *t, ev_ape_work *w)
 {
     int c = 0;
 #if APE_X86
-    c = cells_sse2(t, w);
+    c = have_avx2() ? cells_avx2(t, w) : cells_sse2(t, w);
 #endif
     for (; c < t->nc; c++) cell1(w, c, t->cell_n[c]);
 }
@@ -334,7 +467,7 @@ static void contributions(const ev_tissue *t, const ev_ape_params *par, const do
     grad_const k = grad_const_make(par);
     int e = 0;
 #if APE_X86
-    e = contrib_sse2(t, &k, tension, w);
+    e = have_avx2() ? contrib_avx2(t, &k, tension, w) : contrib_sse2(t, &k, tension, w);
 #endif
     for (; e < t->ne; e++) contrib1(t, &k, tension, w, e);
 }
