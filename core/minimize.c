@@ -278,7 +278,6 @@ int ev_minimize_init(ev_minimize *m, ev_minimize_fdf fdf, void *params, const do
     if (m->method == EV_MIN_LBFGS) {
         if (!m->lb || m->lb_memory != m->o.memory) {
             ev_lbfgs_free(m->lb);
-    ev_newton_free(m->nw);
             m->lb = ev_lbfgs_alloc(m->n, m->npair, m->o.memory);
             if (!m->lb) return EV_ENOMEM;
             m->lb_memory = m->o.memory;

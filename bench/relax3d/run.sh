@@ -6,9 +6,12 @@
 # uniformly by up to 0.1 (made with the test helper mktissue; its topology is
 # that of the lattice).
 #  1. 3D symmetric xi sweep 0.5 -> 2.0, 100 steps, S0 = 5.9, gamma = 0, ftol 1e-10:
-#     FIRE and GSL conjugate_pr (cg) on the whole sweep; explicit Euler
-#     (dt = 1e-3) and FIRE on the first EULER_STEPS steps (Euler is too slow for all).
+#     FIRE, damped Newton (newton), L-BFGS and GSL conjugate_pr (cg) on the whole
+#     sweep; explicit Euler (dt = 1e-3), FIRE and Newton on the first EULER_STEPS
+#     steps (Euler is too slow for all).
 #  2. projected p0 sweep 3.6 -> 4.2, 601 steps, ftol 1e-12: the same.
+# METHODS (default "fire newton lbfgs cg") selects the whole-sweep methods;
+# SWEEPS (default "3d proj") the sweeps.
 # One core; wall and CPU time per run; converged counts from the tool's summary.
 set -u
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
@@ -36,15 +39,16 @@ run() { # label, args...
     printf "%-34s rc=%d wall %7.2f s cpu %7.2f s  [iterations states converged max_force] %s  warnings %s\n" \
         "$label" "$rc" "$1" "$2" "$its" "$nwarn"
 }
+METHODS=${METHODS:-fire newton lbfgs cg}
+SWEEPS=${SWEEPS:-3d proj}
 X3="--S0 5.9 --gamma 0 --ftol 1e-10"
-run "3D fire  100 steps" $X3 --xi-sweep 0.5:2.0:100 --minimizer fire
-run "3D cg    100 steps" $X3 --xi-sweep 0.5:2.0:100 --minimizer cg
-XE=$(/usr/bin/python3 -c "print(0.5 + 1.5 * ($EULER_STEPS - 1) / 99)")
-run "3D fire  first $EULER_STEPS steps" $X3 --xi-sweep 0.5:$XE:$EULER_STEPS --minimizer fire
-run "3D euler first $EULER_STEPS steps" $X3 --xi-sweep 0.5:$XE:$EULER_STEPS --minimizer euler --max-steps $EULER_MAX
 P2="--model projected --ftol 1e-12"
-run "proj fire  601 steps" $P2 --p0-sweep 3.6:4.2:601 --minimizer fire
-run "proj cg    601 steps" $P2 --p0-sweep 3.6:4.2:601 --minimizer cg
+XE=$(/usr/bin/python3 -c "print(0.5 + 1.5 * ($EULER_STEPS - 1) / 99)")
 PE=$(/usr/bin/python3 -c "print(3.6 + 0.6 * ($EULER_STEPS - 1) / 600)")
-run "proj fire  first $EULER_STEPS steps" $P2 --p0-sweep 3.6:$PE:$EULER_STEPS --minimizer fire
-run "proj euler first $EULER_STEPS steps" $P2 --p0-sweep 3.6:$PE:$EULER_STEPS --minimizer euler --max-steps $EULER_MAX
+for sw in $SWEEPS; do
+    if [ "$sw" = 3d ]; then A="$X3"; FULL="--xi-sweep 0.5:2.0:100"; FIRST="--xi-sweep 0.5:$XE:$EULER_STEPS"
+    else A="$P2"; FULL="--p0-sweep 3.6:4.2:601"; FIRST="--p0-sweep 3.6:$PE:$EULER_STEPS"; fi
+    for m in $METHODS; do run "$sw $m whole sweep" $A $FULL --minimizer $m; done
+    for m in fire newton; do run "$sw $m first $EULER_STEPS steps" $A $FIRST --minimizer $m; done
+    run "$sw euler first $EULER_STEPS steps" $A $FIRST --minimizer euler --max-steps $EULER_MAX
+done
