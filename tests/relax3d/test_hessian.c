@@ -8,9 +8,23 @@
  *     by column (every vertex coordinate and h), relative error <= 1e-6, for
  *     the symmetric-prism VAE energy with every term on (kV, S0, gamma, kh,
  *     kP) and for the projected model, on a disordered tissue whose cells
- *     straddle the periodic boundary; entries outside the pattern vanish. */
+ *     straddle the periodic boundary; entries outside the pattern vanish.
+ *  3. Supernodal factor (sparse_impl.h internals): on the 6x6 and a
+ *     1024-cell (32x32) tissue pattern and on torus grid graphs with block 1
+ *     and 3 (odd supernode and update sizes, kernel tails), random diagonally
+ *     dominant matrices solve to a relative residual <= 1e-12; the supernodes
+ *     span widths 1 .. 64; a negative pivot planted at the first, a middle,
+ *     the last permuted position and inside the widest supernode is refused
+ *     (EV_ENOCONV) and the factor works again afterwards; the modified factor
+ *     counts no modification on a positive definite matrix and gives the same
+ *     bits as the plain one, and on an indefinite one its solution satisfies
+ *     (A + E) x = b with E diagonal, >= 0, nonzero on at most nmod unknowns;
+ *     two factorizations, and the AVX2 and portable kernels, give the same
+ *     bits. */
 #include "rx_common.h"
 #include "../ev_test.h"
+
+#include "sparse_impl.h"
 
 #include <string.h>
 
@@ -83,6 +97,139 @@ static void test_sparse(const ev_tissue *t)
     ev_sparse_free(K);
 }
 
+/* relative residual |(A + shift I) x - b| / |b| */
+static double sp_residual(const ev_sparse *K, double shift, const double *b, const double *x)
+{
+    const int m = ev_sparse_order(K);
+    double *y = malloc(m * sizeof *y), r = 0, nb = 0;
+    ev_sparse_mul(K, x, y);
+    for (int i = 0; i < m; i++) {
+        double d = y[i] + shift * x[i] - b[i];
+        r += d * d;
+        nb += b[i] * b[i];
+    }
+    free(y);
+    return sqrt(r / nb);
+}
+
+/* random symmetric values on K's whole pattern, diagonal = dom * (sum of the
+ * row's |off-diagonal|) + 0.1 + U(0,1) */
+static void sp_fill(ev_sparse *K, gsl_rng *r, double dom)
+{
+    const int m = K->m;
+    double *rs = calloc(m, sizeof *rs);
+    for (int k = 0; k < m; k++)
+        for (int p = K->Ap[k]; p < K->Ap[k + 1]; p++) {
+            int i = K->Ai[p];
+            if (i == k) continue;
+            K->Ax[p] = 2 * gsl_rng_uniform(r) - 1;
+            rs[i] += fabs(K->Ax[p]);
+            rs[k] += fabs(K->Ax[p]);
+        }
+    for (int k = 0; k < m; k++) K->Ax[K->Ap[k + 1] - 1] = dom * rs[k] + 0.1 + gsl_rng_uniform(r); /* rows sorted: last is the diagonal */
+    free(rs);
+}
+
+static void test_supernodal(const char *name, ev_sparse *K, int want_wide)
+{
+    const int m = ev_sparse_order(K);
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 23);
+    sp_fill(K, r, 1.0);
+    /* supernode widths */
+    int wmin = m, wmax = 0, Swide = 0;
+    for (int S = 0; S < K->ns; S++) {
+        int w = K->sfirst[S + 1] - K->sfirst[S];
+        if (w < wmin) wmin = w;
+        if (w > wmax) {
+            wmax = w;
+            Swide = S;
+        }
+    }
+    fprintf(stderr, "%s: m %d, nnz(L) %zu, %d supernodes of widths %d .. %d, largest row count %d\n", name, m,
+            ev_sparse_nnz_L(K), K->ns, wmin, wmax, K->maxnr);
+    CHECK(wmax <= 64, "%s: supernode of width %d > 64", name, wmax);
+    if (want_wide) CHECK(wmax == 64, "%s: no supernode of the maximal width (widest %d)", name, wmax);
+    double *b = malloc(m * sizeof *b), *x = malloc(m * sizeof *x), *x2 = malloc(m * sizeof *x2);
+    for (int i = 0; i < m; i++) b[i] = 2 * gsl_rng_uniform(r) - 1;
+    const double shifts[2] = {0.0, 0.7};
+    for (int q = 0; q < 2; q++) {
+        CHECK(ev_sparse_factor(K, shifts[q]) == EV_OK, "%s: factor: %s", name, ev_error_message());
+        ev_sparse_solve(K, b, x);
+        double res = sp_residual(K, shifts[q], b, x);
+        fprintf(stderr, "%s: shift %g: residual %.2g\n", name, shifts[q], res);
+        CHECK(res <= 1e-12, "%s: residual %.3g (shift %g)", name, res, shifts[q]);
+    }
+    /* same bits: again, with the other kernel build, and the modified factor */
+    ev_sparse_factor(K, 0.7);
+    ev_sparse_solve(K, b, x2);
+    CHECK(memcmp(x, x2, m * sizeof *x) == 0, "%s: two factorizations differ", name);
+    int avx2 = K->avx2;
+    K->avx2 = !avx2;
+    if (K->avx2 && !__builtin_cpu_supports("avx2")) K->avx2 = 0;
+    ev_sparse_factor(K, 0.7);
+    ev_sparse_solve(K, b, x2);
+    CHECK(memcmp(x, x2, m * sizeof *x) == 0, "%s: the AVX2 and portable kernels differ", name);
+    K->avx2 = avx2;
+    int nmod = -1;
+    CHECK(ev_sparse_factor_modified(K, 0.7, 1e-8, &nmod) == EV_OK && nmod == 0, "%s: modified factor: nmod %d",
+          name, nmod);
+    ev_sparse_solve(K, b, x2);
+    CHECK(memcmp(x, x2, m * sizeof *x) == 0, "%s: modified factor differs from the plain one", name);
+    /* a negative pivot at several permuted positions */
+    int Kpos[4] = {0, m / 2, m - 1, K->sfirst[Swide] + (K->sfirst[Swide + 1] - K->sfirst[Swide]) / 2};
+    for (int q = 0; q < 4; q++) {
+        int u = K->perm[Kpos[q]];
+        double a = ev_sparse_get(K, u, u);
+        ev_sparse_add(K, u, u, -2.0 * a - 1.0);
+        CHECK(ev_sparse_factor(K, 0.0) == EV_ENOCONV, "%s: negative pivot at position %d accepted", name, Kpos[q]);
+        /* the modified factor: (A + E) x = b, E >= 0 diagonal on <= nmod unknowns */
+        nmod = 0;
+        CHECK(ev_sparse_factor_modified(K, 0.0, 1e-3, &nmod) == EV_OK && nmod >= 1, "%s: modified: nmod %d", name,
+              nmod);
+        ev_sparse_solve(K, b, x2);
+        double *y = malloc(m * sizeof *y);
+        ev_sparse_mul(K, x2, y);
+        int nE = 0, bad = 0;
+        for (int i = 0; i < m; i++) {
+            double e = b[i] - y[i]; /* = E_ii x_i */
+            if (fabs(e) <= 1e-10 * (1 + fabs(b[i]))) continue;
+            nE++;
+            if (!(e / x2[i] > 0)) bad++;
+        }
+        CHECK(nE <= nmod && bad == 0, "%s: modified factor: E nonzero on %d unknowns (nmod %d), %d negative", name,
+              nE, nmod, bad);
+        free(y);
+        ev_sparse_add(K, u, u, 2.0 * a + 1.0);
+        CHECK(ev_sparse_factor(K, 0.7) == EV_OK, "%s: factor after a refusal: %s", name, ev_error_message());
+        ev_sparse_solve(K, b, x2);
+        CHECK(memcmp(x, x2, m * sizeof *x) == 0, "%s: factor after a refusal differs", name);
+    }
+    free(b);
+    free(x);
+    free(x2);
+    gsl_rng_free(r);
+}
+
+/* nx x ny torus grid with the 8 neighbours of every node, block unknowns each */
+static ev_sparse *grid_pattern(int nx, int ny, int block)
+{
+    int n = nx * ny, *ptr = malloc((n + 1) * sizeof *ptr), *adj = malloc(8 * n * sizeof *adj);
+    for (int v = 0; v < n; v++) {
+        int x = v % nx, y = v / nx;
+        ptr[v] = 8 * v;
+        int q = 0;
+        for (int dy = -1; dy <= 1; dy++)
+            for (int dx = -1; dx <= 1; dx++)
+                if (dx || dy) adj[8 * v + q++] = (x + dx + nx) % nx + ((y + dy + ny) % ny) * nx;
+    }
+    ptr[n] = 8 * n;
+    ev_sparse *K = ev_sparse_alloc_graph(n, block, ptr, adj);
+    free(ptr);
+    free(adj);
+    return K;
+}
+
 /* gradient of the model at (pos, h): g [2nv], *gh */
 static void grad(const ev_tissue *t, const ev_vae_params *vp, const ev_projected_params *pp, const double *pos,
                  double h, double *g, double *gh)
@@ -148,6 +295,22 @@ int main(void)
     test_fd("vae (kV, S0, gamma)", t, &v0, NULL, 0.8);
     ev_projected_params pp = {.kA = 100, .p0 = 3.75};
     test_fd("projected", t, NULL, &pp, 0);
+    ev_sparse *K = ev_hessian_pattern(t);
+    test_supernodal("supernodal 6x6 tissue", K, 0);
+    ev_sparse_free(K);
     ev_tissue_free(t);
+    t = rx_disordered(32, 32, 0.1, 0.0, 0.21, 0.43, 9);
+    CHECK(t && ev_tissue_validate(t) == EV_OK, "32x32 tissue invalid: %s", ev_error_message());
+    K = ev_hessian_pattern(t);
+    CHECK(K != NULL, "32x32 pattern: %s", ev_error_message());
+    test_supernodal("supernodal 32x32 tissue", K, 1);
+    ev_sparse_free(K);
+    ev_tissue_free(t);
+    K = grid_pattern(23, 19, 1);
+    test_supernodal("supernodal grid 23x19 block 1", K, 0);
+    ev_sparse_free(K);
+    K = grid_pattern(17, 13, 3);
+    test_supernodal("supernodal grid 17x13 block 3", K, 1);
+    ev_sparse_free(K);
     return ev_test_finish("test_hessian");
 }
