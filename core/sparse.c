@@ -96,6 +96,7 @@ void ev_sparse_free(ev_sparse *s)
     free(s->adst);
     free(s->Lx);
     free(s->map);
+    free(s->rel);
     free(s->head);
     free(s->next);
     free(s->pos);

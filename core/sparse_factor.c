@@ -65,38 +65,53 @@ static inline __attribute__((always_inline)) void syrk_body(int n1, int n2, int 
 
 /* Factor the dense nr x w block X (column-major, ld nr) in place: the
  * leading w x w block becomes its Cholesky factor (lower), the rows below
- * are multiplied by its inverse transpose. Column j: subtract the earlier
- * columns (axpys, in order t = 0..j-1), then the pivot rule. Returns the
- * failing column or -1; *nmod counts modified pivots. */
+ * are multiplied by its inverse transpose. By panels of 8 columns: the
+ * panel's rows from its first column down get the product with all earlier
+ * columns (syrk_body into C, [(nr + 8) x 8]), then inside the panel column j
+ * gets axpys from its earlier panel columns, then the pivot rule. Returns
+ * the failing column or -1; *nmod counts modified pivots. */
 static inline __attribute__((always_inline)) int dense_body(int nr, int w, double *X, double delta, int *nmod,
-                                                            double *dfail)
+                                                            double *dfail, double *C)
 {
-    for (int j = 0; j < w; j++) {
-        double *xj = X + (size_t)j * nr;
-        const int n = nr - j;
-        for (int t = 0; t < j; t++) {
-            const double *xt = X + (size_t)t * nr + j;
-            const double a = xt[0];
-            double *y = xj + j;
+    for (int jb = 0; jb < w; jb += 8) {
+        const int je = jb + 8 < w ? jb + 8 : w, n1 = nr - jb, ldc = (n1 + 7) & ~7;
+        if (jb > 0) {
+            syrk_body(n1, je - jb, jb, X + jb, nr, C, ldc);
+            for (int jj = 0; jj < je - jb; jj++) {
+                double *xc = X + (size_t)(jb + jj) * nr + jb;
+                const double *cc = C + (size_t)jj * ldc;
+                int i = jj;
+                for (; i + 4 <= n1; i += 4) ST4(xc + i, LD4(xc + i) - LD4(cc + i));
+                for (; i < n1; i++) xc[i] -= cc[i];
+            }
+        }
+        for (int j = jb; j < je; j++) {
+            double *xj = X + (size_t)j * nr;
+            const int n = nr - j;
+            for (int t = jb; t < j; t++) {
+                const double *xt = X + (size_t)t * nr + j;
+                const double a = xt[0];
+                double *y = xj + j;
+                int i = 0;
+                for (; i + 4 <= n; i += 4) ST4(y + i, LD4(y + i) - LD4(xt + i) * a);
+                for (; i < n; i++) y[i] -= xt[i] * a;
+            }
+            double d = xj[j];
+            if (delta > 0.0 && !(d >= delta)) { /* modified factor: pivot max(|d|, delta) */
+                d = isfinite(d) ? fmax(fabs(d), delta) : delta;
+                (*nmod)++;
+            }
+            if (!(d > 0.0)) {
+                *dfail = d;
+                return j;
+            }
+            const double r = sqrt(d), inv = 1.0 / r;
+            xj[j] = r;
+            double *y = xj + j + 1;
             int i = 0;
-            for (; i + 4 <= n; i += 4) ST4(y + i, LD4(y + i) - LD4(xt + i) * a);
-            for (; i < n; i++) y[i] -= xt[i] * a;
+            for (; i + 4 <= n - 1; i += 4) ST4(y + i, LD4(y + i) * inv);
+            for (; i < n - 1; i++) y[i] *= inv;
         }
-        double d = xj[j];
-        if (delta > 0.0 && !(d >= delta)) { /* modified factor: pivot max(|d|, delta) */
-            d = isfinite(d) ? fmax(fabs(d), delta) : delta;
-            (*nmod)++;
-        }
-        if (!(d > 0.0)) {
-            *dfail = d;
-            return j;
-        }
-        const double r = sqrt(d), inv = 1.0 / r;
-        xj[j] = r;
-        double *y = xj + j + 1;
-        int i = 0;
-        for (; i + 4 <= n - 1; i += 4) ST4(y + i, LD4(y + i) * inv);
-        for (; i < n - 1; i++) y[i] *= inv;
     }
     return -1;
 }
@@ -105,9 +120,9 @@ static void syrk_generic(int n1, int n2, int k, const double *A, int lda, double
 {
     syrk_body(n1, n2, k, A, lda, C, ldc);
 }
-static int dense_generic(int nr, int w, double *X, double delta, int *nmod, double *dfail)
+static int dense_generic(int nr, int w, double *X, double delta, int *nmod, double *dfail, double *C)
 {
-    return dense_body(nr, w, X, delta, nmod, dfail);
+    return dense_body(nr, w, X, delta, nmod, dfail, C);
 }
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
 __attribute__((target("avx2"))) static void syrk_avx2(int n1, int n2, int k, const double *A, int lda, double *C,
@@ -116,9 +131,9 @@ __attribute__((target("avx2"))) static void syrk_avx2(int n1, int n2, int k, con
     syrk_body(n1, n2, k, A, lda, C, ldc);
 }
 __attribute__((target("avx2"))) static int dense_avx2(int nr, int w, double *X, double delta, int *nmod,
-                                                      double *dfail)
+                                                      double *dfail, double *C)
 {
-    return dense_body(nr, w, X, delta, nmod, dfail);
+    return dense_body(nr, w, X, delta, nmod, dfail, C);
 }
 #else
 #define syrk_avx2 syrk_generic
@@ -131,10 +146,10 @@ int ev_sparse_factor_numeric(ev_sparse *s, double shift, double delta, int *nmod
     if (nmod) *nmod = 0;
     const int ns = s->ns;
     const int *rows = s->rows, *rowp = s->rowp, *sfirst = s->sfirst;
-    int *map = s->map, *head = s->head, *next = s->next, *pos = s->pos;
+    int *map = s->map, *rel = s->rel, *head = s->head, *next = s->next, *pos = s->pos;
     double *C = s->C;
     void (*syrk)(int, int, int, const double *, int, double *, int) = s->avx2 ? syrk_avx2 : syrk_generic;
-    int (*dense)(int, int, double *, double, int *, double *) = s->avx2 ? dense_avx2 : dense_generic;
+    int (*dense)(int, int, double *, double, int *, double *, double *) = s->avx2 ? dense_avx2 : dense_generic;
     for (int S = 0; S < ns; S++) head[S] = -1;
     for (int S = 0; S < ns; S++) {
         const int f = sfirst[S], l = sfirst[S + 1], w = l - f, nr = rowp[S + 1] - rowp[S];
@@ -154,10 +169,19 @@ int ev_sparse_factor_numeric(ev_sparse *s, double shift, double delta, int *nmod
             while (p1 < nrd && Rd[p1] < l) p1++;
             const int n1 = nrd - p0, n2 = p1 - p0, ldc = (n1 + 7) & ~7;
             syrk(n1, n2, wd, s->Lx + s->lxp[d] + p0, nrd, C, ldc);
+            int contiguous = 1; /* d's rows are consecutive rows of S */
+            for (int ii = 0; ii < n1; ii++) {
+                rel[ii] = map[Rd[p0 + ii]];
+                contiguous &= rel[ii] == rel[0] + ii;
+            }
             for (int jj = 0; jj < n2; jj++) {
                 double *xc = X + (size_t)(Rd[p0 + jj] - f) * nr;
                 const double *cc = C + (size_t)jj * ldc;
-                for (int ii = jj; ii < n1; ii++) xc[map[Rd[p0 + ii]]] -= cc[ii];
+                if (contiguous) {
+                    double *xr = xc + rel[0];
+                    for (int ii = jj; ii < n1; ii++) xr[ii] -= cc[ii];
+                } else
+                    for (int ii = jj; ii < n1; ii++) xc[rel[ii]] -= cc[ii];
             }
             pos[d] = p1;
             if (p1 < nrd) {
@@ -167,7 +191,7 @@ int ev_sparse_factor_numeric(ev_sparse *s, double shift, double delta, int *nmod
             }
         }
         double dfail = 0.0;
-        int jf = dense(nr, w, X, delta, &nm, &dfail);
+        int jf = dense(nr, w, X, delta, &nm, &dfail, C);
         if (nmod) *nmod = nm;
         if (jf >= 0)
             return ev_error_set(EV_ENOCONV, "matrix not positive definite (pivot %d of %d: %g)", f + jf, s->m,

@@ -40,6 +40,7 @@ struct ev_sparse {
     double *Lx;         /* [lxp[ns] + pad] factor values (zero-initialized) */
     /* numeric workspace, sizes fixed at allocation */
     int *map;           /* [m] row -> position in the current supernode */
+    int *rel;           /* [maxnr] positions of an update's rows in the current supernode */
     int *head, *next, *pos; /* [ns] lists of supernodes waiting to update a supernode */
     double *C;          /* [(maxnr + 8) * (maxnr + 4)] update buffer */
     double *w;          /* [m] solve scratch */

@@ -230,7 +230,8 @@ int ev_sparse_analyse(ev_sparse *s)
     s->pos = malloc((size_t)ns * sizeof(int));
     s->C = malloc(((size_t)s->maxnr + 8) * ((size_t)s->maxnr + 4) * sizeof(double));
     s->w = malloc((size_t)m * sizeof(double));
-    if (!s->Lx || !s->head || !s->next || !s->pos || !s->C || !s->w) goto done;
+    s->rel = malloc(((size_t)s->maxnr + 1) * sizeof(int));
+    if (!s->rel || !s->Lx || !s->head || !s->next || !s->pos || !s->C || !s->w) goto done;
     s->avx2 = have_avx2();
     st = EV_OK;
 done:
