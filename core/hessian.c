@@ -115,6 +115,7 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
             else H[xn * m + yj] -= hA;
             /* side j -> nx: length Hessian (I - e e^T)/l, times E_P */
             double ex = a[xn] - a[xj], ey = a[yn] - a[yj], l = sqrt(ex * ex + ey * ey);
+            if (!(l > 0.0)) continue; /* a collapsed side: no length Hessian (its gradient is taken as 0 too) */
             double ux = ex / l, uy = ey / l, s = d.P / l;
             double Mxx = s * (1.0 - ux * ux), Myy = s * (1.0 - uy * uy), Mxy = -s * ux * uy;
             H[xj * m + xj] += Mxx;

@@ -53,7 +53,8 @@ static void usage(FILE *f)
             "                          (explicit), lbfgs (own L-BFGS), newton (damped Newton with the sparse\n"
             "                          analytic Hessian: projected model or symmetric prisms without --free-box)\n"
             "  --ftol F                converged when max force <= F (default 1e-12 projected, 1e-10 3D)\n"
-            "  --max-steps N           iteration cap per state (default 1000000); a capped state is reported\n"
+            "  --max-steps N           iteration cap per state (default 1000000, newton 2000); a capped state is\n"
+            "                          reported\n"
             "  --dt X                  FIRE initial step (0.02) / Euler step (1e-3)\n"
             "  --dt-max X              FIRE largest step (default 0.2)\n"
             "  --dt-stiffness C        FIRE: cap dt-max at C/sqrt(lambda_max), lambda_max estimated at the start\n"
@@ -144,7 +145,7 @@ int main(int argc, char **argv)
     double dt_stiff = NAN;
     double xi = NAN, refine = 0.0, threshold = 1e-8, perturb = 0.0, ftol = NAN, dt = NAN, dt_max = NAN;
     int have_kV = 0, have_kA = 0, have_kh = 0, have_h0 = 0, have_kP = 0, have_L0 = 0;
-    long seed = 1, max_steps = 1000000, nsweep = 0;
+    long seed = 1, max_steps = -1, nsweep = 0;
     double a = NAN, b = NAN;
     int control = -1, nsweeps = 0, method = EV_MIN_FIRE;
     const char *output = NULL, *sweep_opt = NULL;
@@ -249,6 +250,7 @@ int main(int argc, char **argv)
         ev_usage_error(prog, "a --p0-sweep takes p0 directly: --S0 and --gamma have no meaning there");
     if (kP > 0 && !have_L0) ev_usage_error(prog, "--kP needs the preferred apical perimeter --L0");
     if (!isfinite(ftol)) ftol = proj ? 1e-12 : 1e-10;
+    if (max_steps < 0) max_steps = method == EV_MIN_NEWTON ? 2000 : 1000000; /* a Newton step costs ~100 gradients */
 
     ev_relax_params rp;
     memset(&rp, 0, sizeof rp);
