@@ -55,4 +55,8 @@ run -n "$fig.png" --config bin="$BUILD" 'p0_sweep={range: "3.5:4.3:17", refine: 
   || { cat dry2.log; exit 1; }
 grep -qw "p0_sweep" dry2.log && grep -qw "figS2" dry2.log && ! grep -qw "generate" dry2.log \
   || { cat dry2.log; echo "FAIL: a changed p0-sweep parameter should redo the sweep only"; exit 1; }
+# the per-tissue minimizer: newton for this tissue redoes its sweep, with newton on the command line
+run -n -p "$fig.png" --config bin="$BUILD" 'minimizer={d0.437: newton}' > dry3.log 2>&1 || { cat dry3.log; exit 1; }
+grep -qw "p0_sweep" dry3.log && grep -q -- "--minimizer newton --max-steps 2000" dry3.log && ! grep -qw "generate" dry3.log \
+  || { cat dry3.log; echo "FAIL: minimizer={d0.437: newton} should redo the p0 sweep with --minimizer newton"; exit 1; }
 echo "PASS"

@@ -25,6 +25,12 @@ levels: [d0.493, d0.437, d0.213]
 ordered: hex
 disordered: d0.437
 
+# Minimizer per tissue, for the sweeps newton supports (projected model; symmetric prisms without a
+# free box); FIRE (the tool's default) elsewhere. On the ordered lattice newton is 64x faster with
+# the same result (docs/workflow.md); on disordered tissues FIRE is the more robust (docs/relax3d.md).
+minimizer: {hex: newton}
+newton_max_steps: 2000
+
 projected: {perturb: 1.0e-3, ftol: 1.0e-12, max_steps: 1000000, seed: 1}
 vae:       {kV: 100, perturb: 1.0e-3, ftol: 1.0e-10, max_steps: 1000000, seed: 1}
 threshold: 1.0e-6
