@@ -8,6 +8,7 @@
 
 #include "ev_error.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,10 +21,15 @@
 #endif
 
 #define S EV_MAX_SIDES
-#define SIDE_BLOCK (S * 12) /* doubles per block of 4 cells */
+/* Spare rows per block beyond its largest cell when the table is laid out:
+ * a T1 changes side counts by +-1, so most T1s fit in place. */
+#define SIDE_SLACK 1
 
 /* Offset of side j of cell c in the side table (x entry; y at +4, l at +8). */
-static inline int side_offset(int c, int j) { return ((c >> 2) * S + j) * 12 + (c & 3); }
+static inline int side_offset(const ev_ape_work *w, int c, int j) { return w->boff[c >> 2] + j * 12 + (c & 3); }
+
+/* Rows (sides) that block b of the table has room for. */
+static inline int block_cap(const ev_ape_work *w, int b) { return (w->boff[b + 1] - w->boff[b]) / 12; }
 
 static inline int nblocks(int nc) { return (nc + 3) / 4; }
 
@@ -72,7 +78,7 @@ void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, in
 /* Area and perimeter of cell c from its side-table row. */
 static inline void cell1(const ev_ape_work *w, int c, int n)
 {
-    const double *s = w->side + side_offset(c, 0);
+    const double *s = w->side + side_offset(w, c, 0);
     double X = 0.0, Y = 0.0, A = 0.0, P = 0.0;
     for (int j = 0; j < n; j++, s += 12) {
         double sx = s[0], sy = s[4];
@@ -232,7 +238,7 @@ static int cells_sse2(const ev_tissue *t, ev_ape_work *w)
     int c = 0;
     for (; c + 1 < t->nc; c += 2) {
         int n0 = t->cell_n[c], n1 = t->cell_n[c + 1], n = n0 > n1 ? n0 : n1;
-        const double *s = w->side + side_offset(c, 0);
+        const double *s = w->side + side_offset(w, c, 0);
         __m128d X = _mm_setzero_pd(), Y = X, A = X, P = X;
         for (int j = 0; j < n; j++, s += 12) {
             __m128d sx = _mm_loadu_pd(s), sy = _mm_loadu_pd(s + 4);
@@ -370,7 +376,7 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
     for (; c + 3 < t->nc; c += 4) {
         const int *cn = t->cell_n + c;
         int n01 = cn[0] > cn[1] ? cn[0] : cn[1], n23 = cn[2] > cn[3] ? cn[2] : cn[3], n = n01 > n23 ? n01 : n23;
-        const double *s = w->side + side_offset(c, 0);
+        const double *s = w->side + side_offset(w, c, 0);
         __m256d X = _mm256_setzero_pd(), Y = X, A = X, P = X;
         for (int j = 0; j < n; j++, s += 12) {
             __m256d sx = _mm256_loadu_pd(s), sy = _mm256_loadu_pd(s + 4);
@@ -508,11 +514,11 @@ ev_ape_work *ev_ape_work_alloc(int ne, int nc)
     w->len = calloc((size_t)ne + 1, sizeof *w->len);
     w->area = calloc(nc4 + 1, sizeof *w->area);
     w->perim = calloc(nc4 + 1, sizeof *w->perim);
-    w->side = calloc((size_t)nblocks(nc) * SIDE_BLOCK + 1, sizeof *w->side);
+    w->boff = calloc((size_t)nblocks(nc) + 1, sizeof *w->boff); /* side table: by ev_ape_work_bind */
     w->slot = calloc((size_t)ne * 2 + 1, sizeof *w->slot);
     w->contrib = calloc((size_t)ne * 4 + 4, sizeof *w->contrib);
     w->vh = calloc((size_t)ne * 2 + 1, sizeof *w->vh);
-    if (!w->d || !w->len || !w->area || !w->perim || !w->side || !w->slot || !w->contrib || !w->vh) goto fail;
+    if (!w->d || !w->len || !w->area || !w->perim || !w->boff || !w->slot || !w->contrib || !w->vh) goto fail;
     return w;
 fail:
     ev_ape_work_free(w);
@@ -528,6 +534,7 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w->area);
     free(w->perim);
     free(w->side);
+    free(w->boff);
     free(w->slot);
     free(w->contrib);
     free(w->vh_off);
@@ -535,20 +542,58 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w);
 }
 
-/* Slots of cell c's sides; its side-table row beyond its sides cleared. */
+/* Slots of cell c's sides; its side-table rows beyond its sides (up to its
+ * block's capacity) cleared. Requires cell_n[c] <= block_cap(w, c / 4). */
 static void set_slots(ev_ape_work *w, const ev_tissue *t, int c)
 {
-    int n = t->cell_n[c];
+    int n = t->cell_n[c], cap = block_cap(w, c >> 2);
     const int *ce = t->cell_e + (size_t)c * S;
-    for (int j = 0; j < S; j++) {
-        int q = side_offset(c, j);
+    for (int j = 0; j < cap; j++) {
+        int q = side_offset(w, c, j);
         if (j < n) w->slot[2 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 1)] = q;
         else w->side[q] = w->side[q + 4] = w->side[q + 8] = 0.0;
     }
 }
 
-void ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells)
+/* Lay the side table out for t's current side counts (block b gets
+ * min(largest cell_n in b + SIDE_SLACK, EV_MAX_SIDES) rows), clear it and
+ * derive every slot. The entries are left to the caller. */
+static int layout(ev_ape_work *w, const ev_tissue *t)
 {
+    int nb = nblocks(t->nc);
+    w->boff[0] = 0;
+    for (int b = 0; b < nb; b++) {
+        int m = 0;
+        for (int c = 4 * b; c < 4 * b + 4 && c < t->nc; c++)
+            if (t->cell_n[c] > m) m = t->cell_n[c];
+        m += SIDE_SLACK;
+        if (m > S) m = S;
+        if (w->boff[b] > INT_MAX - 12 * m)
+            return ev_error_set(EV_ENOMEM, "APE side table too large (%d cells)", t->nc);
+        w->boff[b + 1] = w->boff[b] + 12 * m;
+    }
+    size_t need = (size_t)w->boff[nb] + 1;
+    if (need > w->side_n) {
+        double *s = realloc(w->side, need * sizeof *s);
+        if (!s) return ev_error_set(EV_ENOMEM, "out of memory for the APE side table (%d cells)", t->nc);
+        w->side = s;
+        w->side_n = need;
+    }
+    memset(w->side, 0, need * sizeof *w->side);
+    for (int c = 0; c < t->nc; c++) set_slots(w, t, c);
+    w->layouts++;
+    return EV_OK;
+}
+
+int ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells)
+{
+    for (int i = 0; i < ncells; i++)
+        if (t->cell_n[cells[i]] > block_cap(w, cells[i] >> 2)) { /* no room: lay out anew */
+            int st = layout(w, t);
+            if (st) return st;
+            for (int e = 0; e < t->ne; e++) side_store(w, e, w->d[2 * e], w->d[2 * e + 1], w->len[e]);
+            return EV_OK;
+        }
     /* all slots first: an edge's entries go to both of its cells */
     for (int i = 0; i < ncells; i++) set_slots(w, t, cells[i]);
     for (int i = 0; i < ncells; i++) {
@@ -558,6 +603,7 @@ void ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cel
             side_store(w, e, w->d[2 * e], w->d[2 * e + 1], w->len[e]);
         }
     }
+    return EV_OK;
 }
 
 void ev_ape_work_rebind_vertices(ev_ape_work *w, const ev_tissue *t, const int *verts, int nverts)
@@ -594,8 +640,8 @@ int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t)
     for (int v = 0; v < t->nv; v++) w->vh_off[v + 1] = w->vh_off[v] + t->vert_deg[v];
     if (w->vh_off[t->nv] != 2 * t->ne)
         return ev_error_set(EV_ETOPOLOGY, "vertex degrees add up to %d, not twice the %d edges", w->vh_off[t->nv], t->ne);
-    memset(w->side, 0, (size_t)nblocks(w->nc) * SIDE_BLOCK * sizeof *w->side);
-    for (int c = 0; c < t->nc; c++) set_slots(w, t, c); /* entries: by the edge pass */
+    int st = layout(w, t); /* entries: by the edge pass */
+    if (st) return st;
     for (int v = 0; v < t->nv; v++) ev_ape_work_rebind_vertices(w, t, &v, 1);
     return EV_OK;
 }

@@ -29,13 +29,22 @@
  * kernels (SSE2 on x86-64, AVX2 where the processor has it) and the scalar
  * ones give the same bits.
  *
- * Cell-side table: side[((c/4) EV_MAX_SIDES + j) 12 + q 4 + c%4], q = 0, 1,
- * 2 for x, y, length of side j (vertex j -> j+1) of cell c; zero beyond the
- * cell's sides. slot[2e] / slot[2e+1] give the offsets (q = 0) of edge e's
- * entries for its left / right cell. Both, and the per-vertex incidence lists
- * (vh_off, vh), are derived from the tissue's edge arrays by
- * ev_ape_work_bind and repaired after a T1 by ev_ape_work_rebind_cells /
- * _vertices.
+ * Cell-side table (layout contract): cells go in blocks of four (block
+ * b = c / 4 holds cells 4b .. 4b+3); block b owns rows j = 0 .. cap_b - 1
+ * of 12 doubles each, starting at boff[b] (cap_b = (boff[b+1] - boff[b]) / 12):
+ *     side[boff[c/4] + 12 j + 4 q + c%4],  q = 0, 1, 2 for x, y, length
+ * of side j (vertex j -> j+1) of cell c; zero for j >= cell_n[c]. Every
+ * cell of block b has cell_n <= cap_b; cap_b is the largest side count in
+ * the block plus one spare row when the table is laid out (at most
+ * EV_MAX_SIDES), so the table is ~7/32 of a fixed-stride one. slot[2e] /
+ * slot[2e+1] give the offsets (q = 0) of edge e's entries for its left /
+ * right cell; the entries of edge e always equal (d_e, len_e) / (-d_e,
+ * len_e). All of it, and the per-vertex incidence lists (vh_off, vh), are
+ * derived from the tissue's edge arrays by ev_ape_work_bind and repaired
+ * after a T1 by ev_ape_work_rebind_cells / _vertices; when a T1 gives a
+ * cell more sides than its block has rows, the whole table is laid out
+ * anew (O(N), rare) and refilled from d and len. The layout moves entries
+ * but no arithmetic: the results are the same bits for any layout.
  *
  * Requires the tissue's derived edge arrays (ev_tissue_build_edges). Arrays:
  * d[ne][2], len[ne], area[nc], perim[nc], grad[nv][2], tension[ne] (NULL = 0). */
@@ -58,7 +67,10 @@ typedef struct ev_ape_work {
     double *len;      /* [ne] edge lengths */
     double *area;     /* [nc] signed cell areas */
     double *perim;    /* [nc] cell perimeters */
-    double *side;     /* cell-side table (see above) */
+    double *side;     /* cell-side table (see above): boff[nblocks] (+1) doubles in use */
+    size_t side_n;    /* doubles allocated in side */
+    int *boff;        /* [nblocks(nc) + 1] first double of each block's rows in side */
+    long layouts;     /* times the side table was laid out (bind + T1 overflows) */
     int *slot;        /* [ne][2] offsets into side */
     double *contrib;  /* [ne][4] gradient contributions: tail (x, y), head (x, y) */
     int *vh_off;      /* [nv + 1] start of each vertex's list in vh */
@@ -74,8 +86,11 @@ void ev_ape_work_free(ev_ape_work *w);          /* NULL is a no-op */
 int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t);
 /* After a topology change (T1) confined to the listed cells / vertices:
  * rebuild their slots (the side entries of those cells are rewritten from
- * w->d and w->len, the rest of each row cleared) / incidence lists. */
-void ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells);
+ * w->d and w->len, the rest of each row cleared) / incidence lists. If a
+ * listed cell no longer fits its block, the table is laid out anew and
+ * refilled from w->d and w->len (EV_ENOMEM if it cannot grow; w is then
+ * unusable until the next successful bind). */
+int ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells);
 void ev_ape_work_rebind_vertices(ev_ape_work *w, const ev_tissue *t, const int *verts, int nverts);
 
 /* Pass 1 for all edges from positions p ([nv][2]): w->d, w->len, side table.

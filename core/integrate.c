@@ -216,8 +216,9 @@ static void refresh_vertex_edges(ev_integrate *g, int v)
     for (int k = 0; k < t->vert_deg[v]; k++) ev_ape_edge_vector1(t, t->pos, g->w, ve[k]);
 }
 
-/* Stage 2: T1s on the listed short edges. */
-static void do_t1s(ev_integrate *g, int nshort, double sigma)
+/* Stage 2: T1s on the listed short edges. EV_ENOMEM if the side table
+ * cannot grow. */
+static int do_t1s(ev_integrate *g, int nshort, double sigma)
 {
     ev_tissue *t = g->t;
     const double lth = g->par.t1_threshold, lnew = g->par.t1_length * lth;
@@ -241,11 +242,13 @@ static void do_t1s(ev_integrate *g, int nshort, double sigma)
         }
         cells[2] = t->edge_c[2 * e];
         cells[3] = t->edge_c[2 * e + 1];
-        ev_ape_work_rebind_cells(g->w, t, cells, 4);
+        int st = ev_ape_work_rebind_cells(g->w, t, cells, 4);
+        if (st) return st;
         ev_ape_work_rebind_vertices(g->w, t, verts, 2);
         refresh_vertex_edges(g, verts[0]);
         refresh_vertex_edges(g, verts[1]);
     }
+    return EV_OK;
 }
 
 int ev_integrate_iterate(ev_integrate *g)
@@ -256,7 +259,10 @@ int ev_integrate_iterate(ev_integrate *g)
     /* 1. edge vectors, short-edge list */
     int nshort = ev_ape_edge_vectors(t, t->pos, g->w, lth, g->shortlist);
     /* 2. T1s */
-    if (nshort) do_t1s(g, nshort, sigma);
+    if (nshort) {
+        int st = do_t1s(g, nshort, sigma);
+        if (st) return st;
+    }
     /* 3. forces and Euler step */
     ev_ape_cell_geometry(t, g->w);
     if (g->step % g->history_every == 0 && !(g->nhist && g->h_time[g->nhist - 1] == ev_integrate_time(g))) {
