@@ -36,7 +36,7 @@
  * of side j (vertex j -> j+1) of cell c; zero for j >= cell_n[c]. Every
  * cell of block b has cell_n <= cap_b; cap_b is the largest side count in
  * the block plus one spare row when the table is laid out (at most
- * EV_MAX_SIDES), so the table is ~7/32 of a fixed-stride one. slot[2e] /
+ * EV_MAX_SIDES), so the table is ~1/4 of a fixed-stride one. slot[2e] /
  * slot[2e+1] give the offsets (q = 0) of edge e's entries for its left /
  * right cell; the entries of edge e always equal (d_e, len_e) / (-d_e,
  * len_e). All of it, and the per-vertex incidence lists (vh_off, vh), are
