@@ -6,6 +6,7 @@
  * the same IEEE operations lane by lane. */
 #include "ev_ape.h"
 
+#include "ev_cpu.h"
 #include "ev_error.h"
 
 #include <limits.h>
@@ -305,16 +306,6 @@ static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *p, double d
 /* ---- AVX2 variants (4 lanes), chosen at run time ---- */
 #define AVX2 __attribute__((target("avx2")))
 
-static int have_avx2(void)
-{
-    static int flag = -1;
-    if (flag < 0) {
-        __builtin_cpu_init();
-        flag = __builtin_cpu_supports("avx2") ? 1 : 0;
-    }
-    return flag;
-}
-
 AVX2 static inline __m256d pair2(const double *p, int i, int j)
 {
     return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + 2 * i)), _mm_loadu_pd(p + 2 * j), 1);
@@ -437,7 +428,7 @@ int ev_ape_edge_vectors(const ev_tissue *t, const double *p, ev_ape_work *w, dou
 {
     int e = 0, ns = 0;
 #if APE_X86
-    e = have_avx2() ? edges_avx2(t, p, w, lth, shortlist, &ns) : edges_sse2(t, p, w, lth, shortlist, &ns);
+    e = ev_cpu_avx2() ? edges_avx2(t, p, w, lth, shortlist, &ns) : edges_sse2(t, p, w, lth, shortlist, &ns);
 #endif
     for (; e < t->ne; e++) {
         ev_ape_edge_vector1(t, p, w, e);
@@ -450,7 +441,7 @@ void ev_ape_cell_geometry(const ev_tissue *t, ev_ape_work *w)
 {
     int c = 0;
 #if APE_X86
-    c = have_avx2() ? cells_avx2(t, w) : cells_sse2(t, w);
+    c = ev_cpu_avx2() ? cells_avx2(t, w) : cells_sse2(t, w);
 #endif
     for (; c < t->nc; c++) cell1(w, c, t->cell_n[c]);
 }
@@ -473,7 +464,7 @@ static void contributions(const ev_tissue *t, const ev_ape_params *par, const do
     grad_const k = grad_const_make(par);
     int e = 0;
 #if APE_X86
-    e = have_avx2() ? contrib_avx2(t, &k, tension, w) : contrib_sse2(t, &k, tension, w);
+    e = ev_cpu_avx2() ? contrib_avx2(t, &k, tension, w) : contrib_sse2(t, &k, tension, w);
 #endif
     for (; e < t->ne; e++) contrib1(t, &k, tension, w, e);
 }

@@ -6,6 +6,7 @@
  *
  * Modules (one prefix each, one file each):
  *   ev_error      status codes and the error reporter      error.c
+ *   ev_cpu        run-time processor features (AVX2)        cpu.c
  *   ev_tissue     periodic polygonal tissue, lattice        tissue.c
  *   ev_geom       2D polygon geometry with gradients        geom.c
  *   ev_h5         HDF5 files, pipes, atomic output          h5.c
@@ -19,6 +20,7 @@
 #define EV_VERSION "0.1.0"
 
 #include "ev_error.h"
+#include "ev_cpu.h"
 #include "ev_tissue.h"
 #include "ev_geom.h"
 #include "ev_h5.h"

@@ -1,5 +1,5 @@
 # libepivae: everything the tools share, once.
-core_sources = files('error.c', 'tissue.c', 'geom.c', 'h5.c', 'tissue_io.c', 'cli.c', 'theory.c')
+core_sources = files('error.c', 'cpu.c', 'tissue.c', 'geom.c', 'h5.c', 'tissue_io.c', 'cli.c', 'theory.c')
 # Generator physics: 2D APE energy, OU tensions, T1 transitions, integrator.
 core_sources += files('ape.c', 'ou.c', 't1.c', 'integrate.c')
 # Relaxer physics: 3D prism geometry, VAE and projected energies, minimizers, theory, sweep I/O.

@@ -2,6 +2,7 @@
  * supernodes, their row lists and the assembly map (see sparse_impl.h). */
 #include "sparse_impl.h"
 
+#include "ev_cpu.h"
 #include "ev_error.h"
 
 #include <stdlib.h>
@@ -29,16 +30,6 @@ static int cmp_int(const void *a, const void *b)
 
 /* entries of a dense lower trapezoid of width w and nr rows */
 static double trap(double w, double nr) { return w * nr - 0.5 * w * (w - 1.0); }
-
-static int have_avx2(void)
-{
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") ? 1 : 0;
-#else
-    return 0;
-#endif
-}
 
 int ev_sparse_analyse(ev_sparse *s)
 {
@@ -232,7 +223,7 @@ int ev_sparse_analyse(ev_sparse *s)
     s->w = malloc((size_t)m * sizeof(double));
     s->rel = malloc(((size_t)s->maxnr + 1) * sizeof(int));
     if (!s->rel || !s->Lx || !s->head || !s->next || !s->pos || !s->C || !s->w) goto done;
-    s->avx2 = have_avx2();
+    s->avx2 = ev_cpu_avx2();
     st = EV_OK;
 done:
     if (st) ev_error_set(st, "out of memory analysing a sparse matrix of order %d", m);

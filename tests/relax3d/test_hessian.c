@@ -166,7 +166,7 @@ static void test_supernodal(const char *name, ev_sparse *K, int want_wide)
     CHECK(memcmp(x, x2, m * sizeof *x) == 0, "%s: two factorizations differ", name);
     int avx2 = K->avx2;
     K->avx2 = !avx2;
-    if (K->avx2 && !__builtin_cpu_supports("avx2")) K->avx2 = 0;
+    if (K->avx2 && !ev_cpu_avx2()) K->avx2 = 0;
     ev_sparse_factor(K, 0.7);
     ev_sparse_solve(K, b, x2);
     CHECK(memcmp(x, x2, m * sizeof *x) == 0, "%s: the AVX2 and portable kernels differ", name);

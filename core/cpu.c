@@ -1,0 +1,16 @@
+/* ev_cpu — see ev_cpu.h. */
+#include "ev_cpu.h"
+
+int ev_cpu_avx2(void)
+{
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__))
+    static int flag = -1;
+    if (flag < 0) {
+        __builtin_cpu_init();
+        flag = __builtin_cpu_supports("avx2") ? 1 : 0;
+    }
+    return flag;
+#else
+    return 0;
+#endif
+}

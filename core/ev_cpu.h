@@ -1,0 +1,9 @@
+/* ev_cpu — what the processor can do, for kernels chosen at run time. */
+#ifndef EV_CPU_H
+#define EV_CPU_H
+
+/* 1 when the processor executes AVX2 (checked once, then cached), else 0;
+ * always 0 where the compiler cannot build or detect it (non-x86). */
+int ev_cpu_avx2(void);
+
+#endif
