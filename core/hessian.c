@@ -34,12 +34,6 @@ void ev_hessian_projected_cell(const ev_projected_params *p, double A, double P,
     d->PP = 2.0;
 }
 
-static int cmp_int(const void *a, const void *b)
-{
-    int x = *(const int *)a, y = *(const int *)b;
-    return (x > y) - (x < y);
-}
-
 ev_sparse *ev_hessian_pattern(const ev_tissue *t)
 {
     const int nv = t->nv;
@@ -61,16 +55,7 @@ ev_sparse *ev_hessian_pattern(const ev_tissue *t)
             for (int k = 0; k < n; k++)
                 if (k != j) adj[ptr[cv[j]] + cnt[cv[j]]++] = cv[k];
     }
-    /* sort and deduplicate every list (two vertices may share two cells) */
-    int w = 0;
-    for (int v = 0; v < nv; v++) {
-        int a = ptr[v], b = ptr[v + 1];
-        qsort(adj + a, (size_t)(b - a), sizeof *adj, cmp_int);
-        ptr[v] = w;
-        for (int q = a; q < b; q++)
-            if (q == a || adj[q] != adj[q - 1]) adj[w++] = adj[q];
-    }
-    ptr[nv] = w;
+    /* two vertices sharing two cells are listed twice: ev_sparse_alloc_graph ignores duplicates */
     s = ev_sparse_alloc_graph(nv, 2, ptr, adj);
     free(cnt);
     free(ptr);

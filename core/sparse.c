@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int cmp_int(const void *a, const void *b)
+int ev_sparse_cmp_int(const void *a, const void *b)
 {
     int x = *(const int *)a, y = *(const int *)b;
     return (x > y) - (x < y);
@@ -55,7 +55,7 @@ ev_sparse *ev_sparse_alloc_graph(int nnode, int block, const int *adj_ptr, const
                 for (int rr = 0; rr < block; rr++) s->Ai[nnz++] = npos[u] * block + rr;
             }
             for (int rr = 0; rr <= r; rr++) s->Ai[nnz++] = q * block + rr;
-            qsort(s->Ai + start, nnz - start, sizeof(int), cmp_int);
+            qsort(s->Ai + start, nnz - start, sizeof(int), ev_sparse_cmp_int);
             size_t w = start; /* drop duplicate neighbours */
             for (size_t p = start; p < nnz; p++)
                 if (p == start || s->Ai[p] != s->Ai[w - 1]) s->Ai[w++] = s->Ai[p];

@@ -64,6 +64,9 @@ int ev_sparse_postorder(int nn, const int *ptr, const int *adj, int *order);
  * assembly map and the numeric workspace. EV_OK or EV_ENOMEM. */
 int ev_sparse_analyse(ev_sparse *s);
 
+/* qsort comparator of ints (increasing). */
+int ev_sparse_cmp_int(const void *a, const void *b);
+
 /* Numeric factorization into s->Lx (see ev_sparse_factor_modified). */
 int ev_sparse_factor_numeric(ev_sparse *s, double shift, double delta, int *nmod);
 

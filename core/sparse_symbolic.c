@@ -22,12 +22,6 @@
 #define RELAX_Z3 0.03
 #define SUPER_WMAX 64
 
-static int cmp_int(const void *a, const void *b)
-{
-    int x = *(const int *)a, y = *(const int *)b;
-    return (x > y) - (x < y);
-}
-
 /* entries of a dense lower trapezoid of width w and nr rows */
 static double trap(double w, double nr) { return w * nr - 0.5 * w * (w - 1.0); }
 
@@ -186,7 +180,7 @@ int ev_sparse_analyse(ev_sparse *s)
                     s->rows[nrows++] = k;
                 }
             }
-        qsort(s->rows + below, nrows - below, sizeof(int), cmp_int);
+        qsort(s->rows + below, nrows - below, sizeof(int), ev_sparse_cmp_int);
         s->rowp[S + 1] = (int)nrows;
         if ((int)(nrows - (size_t)s->rowp[S]) > s->maxnr) s->maxnr = (int)(nrows - (size_t)s->rowp[S]);
     }
