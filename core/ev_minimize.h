@@ -32,6 +32,10 @@
 
 #include <stddef.h>
 
+/* Relative energy slack below which an energy comparison is round-off: the
+ * L-BFGS approximate Wolfe test and Newton's step acceptance use it. */
+#define EV_MIN_EPS_F 1e-10
+
 enum ev_minimize_method { EV_MIN_FIRE = 0, EV_MIN_CG, EV_MIN_BFGS, EV_MIN_EULER, EV_MIN_LBFGS, EV_MIN_NEWTON, EV_MIN_NMETHODS };
 
 /* Energy and gradient at x[n]: *f = f(x), g[n] = grad f(x). Returns EV_OK or

@@ -12,7 +12,7 @@
  * mu grows x10 when K + mu I is not positive definite or the step is
  * rejected, and shrinks /10 after an accepted step. A step is accepted when
  * it lowers the energy, or (below round-off) when it raises it by at most
- * EV_LBFGS_EPS_F |f| and lowers the max force.
+ * EV_MIN_EPS_F |f| and lowers the max force.
  *
  * Factor reuse (a chord method): the factor of K + mu I is kept across steps
  * -- and across relaxations, e.g. the states of a quasistatic sweep, whose
@@ -42,11 +42,8 @@ typedef struct ev_newton ev_newton;
  * (order 2*npair), borrowed until free. NULL on failure. */
 ev_newton *ev_newton_alloc(size_t n, size_t npair, ev_sparse *K);
 void ev_newton_free(ev_newton *w); /* NULL is a no-op; does not free K */
-/* mu back to the floor and the counters to 0 (the factor is kept). */
+/* mu back to the floor (the factor is kept). */
 void ev_newton_reset(ev_newton *w);
-/* Factorizations and Hessian evaluations since the last reset. */
-long ev_newton_factorizations(const ev_newton *w);
-long ev_newton_hessians(const ev_newton *w);
 
 /* One step from x [n], *f, g [n] (consistent with fdf at x); on EV_OK they are
  * the accepted point. EV_ENOCONV when no damping gives an acceptable step.

@@ -67,9 +67,12 @@ void ev_lbfgs_free(ev_lbfgs *w)
     free(w);
 }
 
+/* Drop the curvature pairs (the failure count stays). */
+static void forget(ev_lbfgs *w) { w->count = w->head = 0; }
+
 void ev_lbfgs_reset(ev_lbfgs *w)
 {
-    w->count = w->head = 0;
+    forget(w);
     w->failures = 0;
 }
 
@@ -133,31 +136,20 @@ static void store_pair(ev_lbfgs *w, const double *x, const double *g)
     w->rho[j] = 1.0 / ys;
 }
 
-/* Largest vertex displacement of the direction (2-vector norm). */
-static double max_vertex_step(const ev_lbfgs *w)
-{
-    double m = 0.0;
-    for (size_t i = 0; i < w->npair; i++) {
-        double s = w->d[2 * i] * w->d[2 * i] + w->d[2 * i + 1] * w->d[2 * i + 1];
-        if (s > m) m = s;
-    }
-    return sqrt(m);
-}
-
 int ev_lbfgs_iterate(ev_lbfgs *w, ev_minimize_fdf fdf, void *params, double max_move, double *x, double *f,
                      double *g, long *nevals)
 {
     const size_t n = w->n;
     direction(w, g);
     double gd0 = dot(n, g, w->d);
-    if (!(gd0 < 0.0)) { /* not a descent direction: forget the curvature */
+    if (!(gd0 < 0.0)) { /* not a descent direction: start afresh */
         ev_lbfgs_reset(w);
         direction(w, g);
         gd0 = dot(n, g, w->d);
         if (!(gd0 < 0.0)) return EV_ENOCONV; /* zero gradient */
     }
-    const double f0 = *f, slack = EV_LBFGS_EPS_F * fabs(f0);
-    double vmax = max_vertex_step(w);
+    const double f0 = *f, slack = EV_MIN_EPS_F * fabs(f0);
+    double vmax = ev_minimize_force_norm(2 * w->npair, w->npair, w->d); /* largest vertex move of d */
     double amax = (max_move > 0 && vmax > 0) ? max_move / vmax : INFINITY;
     double a = fmin(1.0, amax);
     double lo = 0.0, dlo = gd0, hi = INFINITY, dhi = NAN;
@@ -210,13 +202,12 @@ int ev_lbfgs_iterate(ev_lbfgs *w, ev_minimize_fdf fdf, void *params, double max_
     }
     /* No acceptable step: keep the best point if it lowered f, forget the
      * curvature, and give up after the second failure in a row. */
-    int failures = w->failures + 1;
-    ev_lbfgs_reset(w);
-    w->failures = failures;
+    forget(w);
+    w->failures++;
     if (have_best) {
         memcpy(x, w->xb, n * sizeof *x);
         memcpy(g, w->gb, n * sizeof *g);
         *f = fbest;
     }
-    return failures >= 2 ? EV_ENOCONV : EV_OK;
+    return w->failures >= 2 ? EV_ENOCONV : EV_OK;
 }

@@ -2,7 +2,6 @@
 #include "ev_newton.h"
 
 #include "ev_error.h"
-#include "ev_lbfgs.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -20,15 +19,12 @@ struct ev_newton {
     double *z;      /* [k+1][m] solves: z0 = (K+mu)^-1 (-g_r), zj = (K+mu)^-1 B_j */
     double *p;      /* [n] step */
     double *xt, *gt;/* [n] trial */
-    double *x2, *g2;/* [n] expansion trial */
+    double *x2, *g2;/* [n] second trial: expansion, negative-curvature step */
     double *v, *hv; /* [n] negative-curvature direction, H v */
-    double *xn, *gn;/* [n] negative-curvature trial */
-    long nneg;      /* negative-curvature steps taken */
     double mu;      /* damping for the next fresh factor (0 = the floor) */
     double floor;   /* EV_NEWTON_MU_FLOOR * max|diag| of the last Hessian */
     double fmu;     /* damping of the current factor */
     int have_factor, refresh;
-    long nfactor, nhess;
 };
 
 ev_newton *ev_newton_alloc(size_t n, size_t npair, ev_sparse *K)
@@ -54,11 +50,7 @@ ev_newton *ev_newton_alloc(size_t n, size_t npair, ev_sparse *K)
     w->g2 = calloc(n, sizeof *w->g2);
     w->v = calloc(n, sizeof *w->v);
     w->hv = calloc(n, sizeof *w->hv);
-    w->xn = calloc(n, sizeof *w->xn);
-    w->gn = calloc(n, sizeof *w->gn);
-    if (!w->B || !w->D || !w->z || !w->p || !w->xt || !w->gt || !w->x2 || !w->g2 || !w->v || !w->hv || !w->xn ||
-        !w->gn)
-        goto nomem;
+    if (!w->B || !w->D || !w->z || !w->p || !w->xt || !w->gt || !w->x2 || !w->g2 || !w->v || !w->hv) goto nomem;
     return w;
 nomem:
     ev_newton_free(w);
@@ -79,20 +71,14 @@ void ev_newton_free(ev_newton *w)
     free(w->g2);
     free(w->v);
     free(w->hv);
-    free(w->xn);
-    free(w->gn);
     free(w);
 }
 
-void ev_newton_reset(ev_newton *w)
-{
-    w->mu = 0.0;
-    w->nfactor = w->nhess = 0;
-}
+void ev_newton_reset(ev_newton *w) { w->mu = 0.0; }
 
 /* Solve the bordered system with K + mu I factored: p = -(H + mu I)^-1 g.
  * EV_ENOCONV when the Schur complement is not positive definite. */
-static int bordered_solve(ev_newton *w, double mu, double delta, const double *g)
+static int bordered_solve(ev_newton *w, double mu, const double *g)
 {
     const size_t m = w->m, k = w->k;
     double *z0 = w->z;
@@ -121,7 +107,6 @@ static int bordered_solve(ev_newton *w, double mu, double delta, const double *g
     for (size_t j = 0; j < k; j++) {
         double d = S[j * k + j];
         for (size_t q = 0; q < j; q++) d -= S[j * k + q] * S[j * k + q];
-        if (delta > 0.0 && !(d >= delta)) d = isfinite(d) ? fmax(fabs(d), delta) : delta; /* modified pivot */
         if (!(d > 0.0)) return EV_ENOCONV;
         d = sqrt(d);
         S[j * k + j] = d;
@@ -154,6 +139,21 @@ static double max_force(const ev_newton *w, const double *g)
 {
     return ev_minimize_force_norm(w->n, w->m / 2, g);
 }
+
+/* The largest multiple a of the direction d [n] within the move caps: no
+ * vertex moves more than max_move, no collective unknown more than
+ * max_move sqrt(npair); INFINITY without a cap (max_move <= 0 or d = 0). */
+static double move_cap(const ev_newton *w, const double *d, double max_move)
+{
+    const size_t m = w->m, k = w->k;
+    double vmax = 0.0, cmax = 0.0, a = INFINITY;
+    for (size_t i = 0; i < m / 2; i++) vmax = fmax(vmax, hypot(d[2 * i], d[2 * i + 1]));
+    for (size_t c = 0; c < k; c++) cmax = fmax(cmax, fabs(d[m + c]));
+    if (max_move > 0 && vmax > 0) a = max_move / vmax;
+    if (max_move > 0 && cmax > 0) a = fmin(a, max_move * sqrt((double)(m / 2)) / cmax);
+    return a;
+}
+
 /* Backtracking line search along w->p (scaled to the move caps) from x:
  * accepts the first a = 1, 1/2, 1/4, ... with Armijo decrease, or with an
  * energy change within round-off (slack) and a lower max force. 1 when a step
@@ -161,17 +161,13 @@ static double max_force(const ev_newton *w, const double *g)
 static int line_search(ev_newton *w, ev_minimize_fdf fdf, void *params, double max_move, const double *x, double f0,
                        const double *g, double fmax0, int expand, double *ft, double *fm, long *nevals, double *a_out)
 {
-    const size_t n = w->n, m = w->m, k = w->k;
-    double gp = 0.0, vmax = 0.0, cmax = 0.0;
+    const size_t n = w->n;
+    double gp = 0.0;
     for (size_t i = 0; i < n; i++) gp += g[i] * w->p[i];
     if (!(gp < 0.0)) return 0; /* not downhill */
-    for (size_t i = 0; i < m / 2; i++) vmax = fmax(vmax, hypot(w->p[2 * i], w->p[2 * i + 1]));
-    for (size_t c = 0; c < k; c++) cmax = fmax(cmax, fabs(w->p[m + c]));
-    double a = 1.0;
-    if (max_move > 0 && vmax > max_move) a = max_move / vmax;
-    const double cap_c = max_move * sqrt((double)(m / 2));
-    if (max_move > 0 && cmax * a > cap_c) a = cap_c / cmax;
-    const double slack = EV_LBFGS_EPS_F * fabs(f0);
+    const double amax = move_cap(w, w->p, max_move);
+    double a = fmin(1.0, amax);
+    const double slack = EV_MIN_EPS_F * fabs(f0);
     for (int q = 0; q < LS_MAX; q++, a *= 0.5) {
         for (size_t i = 0; i < n; i++) w->xt[i] = x[i] + a * w->p[i];
         (*nevals)++;
@@ -183,9 +179,6 @@ static int line_search(ev_newton *w, ev_minimize_fdf fdf, void *params, double m
         int armijo = *ft <= f0 + 1e-4 * a * gp;
         if (armijo || (*ft <= f0 + slack && *fm < fmax0)) {
             /* a damped full step that went well: try longer ones while the energy keeps falling */
-            double amax = INFINITY;
-            if (max_move > 0 && vmax > 0) amax = max_move / vmax;
-            if (max_move > 0 && cmax > 0) amax = fmin(amax, cap_c / cmax);
             for (int e = 0; expand && armijo && q == 0 && e < LS_EXPAND && 2.0 * a <= amax; e++) {
                 double a2 = 2.0 * a, f2;
                 for (size_t i = 0; i < n; i++) w->x2[i] = x[i] + a2 * w->p[i];
@@ -227,11 +220,11 @@ static void hessian_times(ev_newton *w, const double *v, double *hv)
  * the lowest eigenvector v by inverse iteration from the damped Newton step
  * in w->p, and if its Rayleigh quotient is negative, the longest step along
  * -sign(g.v) v (up to the move caps, halving) whose energy is below fbest.
- * 1 when found (w->xn, w->gn, *fn), 0 if not, < 0 an fdf error. */
+ * 1 when found (w->x2, w->g2, *fn), 0 if not, < 0 an fdf error. */
 static int negative_curvature(ev_newton *w, ev_minimize_fdf fdf, void *params, double max_move, double mu,
                               const double *x, const double *g, double fbest, double *fn, long *nevals)
 {
-    const size_t n = w->n, m = w->m, k = w->k;
+    const size_t n = w->n;
     double *v = w->v;
     memcpy(v, w->p, n * sizeof *v);
     for (int it = 0; it < 4; it++) {
@@ -240,7 +233,7 @@ static int negative_curvature(ev_newton *w, ev_minimize_fdf fdf, void *params, d
         nv = sqrt(nv);
         if (!(nv > 0) || !isfinite(nv)) return 0;
         for (size_t i = 0; i < n; i++) w->hv[i] = -v[i] / nv; /* rhs -v: p = (H + mu I)^-1 v */
-        if (bordered_solve(w, mu, 0.0, w->hv)) return 0;
+        if (bordered_solve(w, mu, w->hv)) return 0;
         memcpy(v, w->p, n * sizeof *v);
     }
     double vv = 0.0, vhv = 0.0, gv = 0.0;
@@ -251,17 +244,12 @@ static int negative_curvature(ev_newton *w, ev_minimize_fdf fdf, void *params, d
         gv += g[i] * v[i];
     }
     if (!(vv > 0) || !(vhv / vv < -w->floor)) return 0;
-    double sgn = gv > 0 ? -1.0 : 1.0, vmax = 0.0, cmax = 0.0;
-    for (size_t i = 0; i < m / 2; i++) vmax = fmax(vmax, hypot(v[2 * i], v[2 * i + 1]));
-    for (size_t c = 0; c < k; c++) cmax = fmax(cmax, fabs(v[m + c]));
-    double a = INFINITY;
-    if (max_move > 0 && vmax > 0) a = max_move / vmax;
-    if (max_move > 0 && cmax > 0) a = fmin(a, max_move * sqrt((double)(m / 2)) / cmax);
+    double sgn = gv > 0 ? -1.0 : 1.0, a = move_cap(w, v, max_move);
     if (!isfinite(a)) return 0;
     for (int q = 0; q < 12; q++, a *= 0.5) {
-        for (size_t i = 0; i < n; i++) w->xn[i] = x[i] + sgn * a * v[i];
+        for (size_t i = 0; i < n; i++) w->x2[i] = x[i] + sgn * a * v[i];
         (*nevals)++;
-        int st = fdf(w->xn, fn, w->gn, params);
+        int st = fdf(w->x2, fn, w->g2, params);
         if (st == EV_ENOCONV) continue;
         if (st) return -st;
         if (isfinite(*fn) && *fn < fbest) return 1;
@@ -282,7 +270,6 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
             if (!assembled) {
                 int st = hess(x, w->K, w->B, w->D, params);
                 if (st) return st;
-                w->nhess++;
                 double dmax = 0.0;
                 for (size_t i = 0; i < m; i++) dmax = fmax(dmax, fabs(ev_sparse_get(w->K, (int)i, (int)i)));
                 for (size_t a = 0; a < k; a++) dmax = fmax(dmax, fabs(w->D[a * k + a]));
@@ -290,16 +277,15 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
                 mu = fmax(w->mu, floor);
                 assembled = 1;
             }
-            w->nfactor++;
             w->have_factor = 0;
-            if (ev_sparse_factor(w->K, mu) || bordered_solve(w, mu, 0.0, g)) {
+            if (ev_sparse_factor(w->K, mu) || bordered_solve(w, mu, g)) {
                 indefinite = 1;
                 mu *= 10.0;
                 continue;
             }
             w->have_factor = 1;
             w->fmu = mu;
-        } else if (bordered_solve(w, w->fmu, 0.0, g)) {
+        } else if (bordered_solve(w, w->fmu, g)) {
             fresh = 1;
             continue;
         }
@@ -312,11 +298,10 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
             int nc = negative_curvature(w, fdf, params, max_move, mu, x, g, acc ? ft : f0, &fn, nevals);
             if (nc < 0) return -nc;
             if (nc) {
-                memcpy(x, w->xn, n * sizeof *x);
-                memcpy(g, w->gn, n * sizeof *g);
+                memcpy(x, w->x2, n * sizeof *x);
+                memcpy(g, w->g2, n * sizeof *g);
                 *f = fn;
                 w->refresh = 1;
-                w->nneg++;
                 return EV_OK;
             }
         }
@@ -337,5 +322,3 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
     return EV_ENOCONV;
 }
 
-long ev_newton_factorizations(const ev_newton *w) { return w->nfactor; }
-long ev_newton_hessians(const ev_newton *w) { return w->nhess; }
