@@ -131,8 +131,9 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     r->ws = ev_prism_ws_alloc(r->t);
     if (!r->ws) goto fail;
     if (p->method == EV_MIN_NEWTON) {
-        if (ev_relax_newton_unsupported(p)) {
-            ev_error_set(EV_EINVAL, "%s", ev_relax_newton_unsupported(p));
+        const char *why = ev_relax_newton_unsupported(p);
+        if (why) {
+            ev_error_set(EV_EINVAL, "%s", why);
             goto fail;
         }
         r->K = ev_hessian_pattern(r->t);

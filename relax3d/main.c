@@ -280,8 +280,8 @@ int main(int argc, char **argv)
     rp.seed = (unsigned long)seed;
     rp.perturb_once = perturb_once;
     rp.predictor = predictor;
-    if (method == EV_MIN_NEWTON && ev_relax_newton_unsupported(&rp))
-        ev_usage_error(prog, "%s", ev_relax_newton_unsupported(&rp));
+    const char *no_newton = method == EV_MIN_NEWTON ? ev_relax_newton_unsupported(&rp) : NULL;
+    if (no_newton) ev_usage_error(prog, "%s", no_newton);
     const char *cname = control == EV_CONTROL_XI ? "xi" : control == EV_CONTROL_P0 ? "p0" : "gamma";
 
     gsl_set_error_handler_off();
