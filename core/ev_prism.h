@@ -67,12 +67,19 @@ typedef struct ev_prism_ws {
     int ne, nc;
     double *edge; /* [ne][4]: minimum-image dx, dy of tail -> head, length l, 1/l */
     double *cP;   /* [nc] per-cell coefficient of the perimeter gradient (caller fills) */
+    const double *eref; /* [ne][2] or NULL (borrowed): when set, ev_prism_edges takes
+                         * displacements u[nv][2] from a reference state and sets
+                         * d_e = eref_e + (u_head - u_tail), no minimum image; eref_e
+                         * is the reference state's minimum-image edge vector */
 } ev_prism_ws;
 
 ev_prism_ws *ev_prism_ws_alloc(const ev_tissue *t); /* NULL on failure (message set) */
 void ev_prism_ws_free(ev_prism_ws *ws);              /* NULL is a no-op */
 
-/* Fill ws->edge from positions pos[nv][2]. */
+/* Fill ws->edge from positions pos[nv][2] (or, with ws->eref set, from
+ * displacements pos[nv][2] of the reference state: then the edge vectors carry
+ * no round-off of the absolute coordinates, whose spacing ulp(L) limits how
+ * small a force a state written as positions can have). */
 void ev_prism_edges(const ev_tissue *t, const double *pos, ev_prism_ws *ws);
 
 /* Cell c unwrapped from the edge vectors into cell-local xy[n][2] (xy[0] = 0);

@@ -216,9 +216,17 @@ void ev_prism_ws_free(ev_prism_ws *ws)
 void ev_prism_edges(const ev_tissue *t, const double *pos, ev_prism_ws *ws)
 {
     const double Lx = t->box[0], Ly = t->box[1];
+    const double *eref = ws->eref;
     for (int e = 0; e < t->ne; e++) {
         const double *pa = pos + 2 * t->edge_v[2 * e], *pb = pos + 2 * t->edge_v[2 * e + 1];
-        double dx = min_image1(pb[0] - pa[0], Lx), dy = min_image1(pb[1] - pa[1], Ly);
+        double dx, dy;
+        if (eref) {
+            dx = eref[2 * e] + (pb[0] - pa[0]);
+            dy = eref[2 * e + 1] + (pb[1] - pa[1]);
+        } else {
+            dx = min_image1(pb[0] - pa[0], Lx);
+            dy = min_image1(pb[1] - pa[1], Ly);
+        }
         double l = sqrt(dx * dx + dy * dy);
         double *E = ws->edge + 4 * (size_t)e;
         E[0] = dx;

@@ -28,6 +28,9 @@ struct ev_relax {
     ev_prism_ws *ws;     /* edge workspace of the closed-form energies */
     int nrelax;          /* relaxations done (perturb_once) */
     ev_sparse *K;        /* newton: the vertex Hessian */
+    int disp;            /* positions are unknowns as displacements from ref (see pack) */
+    double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
+    double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
 };
 
 static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
@@ -41,6 +44,15 @@ const char *ev_relax_newton_unsupported(const ev_relax_params *p)
     return NULL;
 }
 
+/* The apical positions [nv][2] that the unknowns x hold (disp: r->ref + x in
+ * r->work, rounded to double: good enough for a Hessian). */
+static const double *positions_of(ev_relax *r, const double *x)
+{
+    if (!r->disp) return x;
+    for (int i = 0; i < 2 * r->t->nv; i++) r->work[i] = r->ref[i] + x[i];
+    return r->work;
+}
+
 /* Newton Hessians in the unknowns of pack(): positions, then x_h = h sqrt(nv). */
 static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, void *params)
 {
@@ -48,7 +60,7 @@ static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, v
     (void)B;
     (void)D;
     ev_projected_params pp = {r->p.kA, r->p0};
-    ev_hessian_eval(r->t, NULL, &pp, x, 0.0, K, NULL, NULL);
+    ev_hessian_eval(r->t, NULL, &pp, positions_of(r, x), 0.0, K, NULL, NULL);
     return EV_OK;
 }
 
@@ -56,7 +68,7 @@ static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *p
 {
     ev_relax *r = params;
     double h = x[r->ih] / r->sq, hh;
-    ev_hessian_eval(r->t, &r->p.vae, NULL, x, h, K, B, &hh);
+    ev_hessian_eval(r->t, &r->p.vae, NULL, positions_of(r, x), h, K, B, &hh);
     for (size_t i = 0; i < r->ih; i++) B[i] /= r->sq;
     D[0] = hh / (r->sq * r->sq);
     return EV_OK;
@@ -121,8 +133,14 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     r->cAb = calloc((size_t)nc + 1, sizeof(double));
     r->cPb = calloc((size_t)nc + 1, sizeof(double));
     r->cV = calloc((size_t)nc + 1, sizeof(double));
+    /* the closed-form energies (projected; symmetric prisms, fixed box) run on
+     * displacements: their edge vectors then carry no round-off of the
+     * absolute coordinates */
+    r->disp = p->model == EV_MODEL_PROJECTED || (!asym && !p->vae.general && !p->free_box);
+    r->ref = calloc(nv2, sizeof(double));
+    r->eref = calloc((size_t)2 * r->t->ne + 1, sizeof(double));
     if (!r->x || !r->work || !r->work_b || !r->g_pos || !r->g_basal || !r->cA || !r->cP || !r->cAb || !r->cPb ||
-        !r->cV) {
+        !r->cV || !r->ref || !r->eref) {
         ev_error_set(EV_ENOMEM, "out of memory");
         goto fail;
     }
@@ -167,6 +185,8 @@ void ev_relax_free(ev_relax *r)
     free(r->cAb);
     free(r->cPb);
     free(r->cV);
+    free(r->ref);
+    free(r->eref);
     if (r->rng) gsl_rng_free(r->rng);
     ev_prism_ws_free(r->ws);
     ev_sparse_free(r->K);
@@ -221,11 +241,29 @@ int ev_relax_set_control(ev_relax *r, int control, double value)
     }
 }
 
-/* Unknowns <-> state. */
+/* Unknowns <-> state. With r->disp the position unknowns are displacements
+ * u [nv][2] from the positions at pack time (r->ref), and the energy's edge
+ * vectors are eref + (u_head - u_tail): a relaxed state is then resolved to
+ * the round-off of u, not to that of the absolute coordinates (at 32 x 32
+ * cells and kA = 100 the spacing of doubles near |r| ~ 30 alone gives max
+ * forces ~1e-12, the projected model's default ftol). unpack() writes
+ * r->ref + u rounded to double into the tissue. */
 static void pack(ev_relax *r)
 {
     const ev_tissue *t = r->t;
-    memcpy(r->x, t->pos, (size_t)t->nv * 2 * sizeof *r->x);
+    if (r->disp) {
+        memcpy(r->ref, t->pos, (size_t)t->nv * 2 * sizeof *r->ref);
+        r->ws->eref = NULL;
+        ev_prism_edges(t, r->ref, r->ws);
+        for (int e = 0; e < t->ne; e++) {
+            r->eref[2 * e] = r->ws->edge[4 * (size_t)e];
+            r->eref[2 * e + 1] = r->ws->edge[4 * (size_t)e + 1];
+        }
+        r->ws->eref = r->eref;
+        memset(r->x, 0, (size_t)t->nv * 2 * sizeof *r->x);
+    } else {
+        memcpy(r->x, t->pos, (size_t)t->nv * 2 * sizeof *r->x);
+    }
     if (r->p.model == EV_MODEL_PROJECTED) return;
     if (t->pos_basal) memcpy(r->x + r->ib, t->pos_basal, (size_t)t->nv * 2 * sizeof *r->x);
     r->x[r->ih] = t->height * r->sq;
@@ -240,12 +278,15 @@ static void unpack(ev_relax *r, const double *x)
 {
     ev_tissue *t = r->t;
     size_t m = (size_t)t->nv * 2;
-    if (r->p.model == EV_MODEL_PROJECTED) {
+    if (r->disp) {
+        for (size_t i = 0; i < m; i++) t->pos[i] = r->ref[i] + x[i];
+        r->ws->eref = NULL;
+    } else if (r->p.model == EV_MODEL_PROJECTED) {
         memcpy(t->pos, x, m * sizeof *x);
-        return;
     }
+    if (r->p.model == EV_MODEL_PROJECTED) return;
     double lambda = r->p.free_box ? exp(x[r->is] / r->sq) : 1.0;
-    for (size_t i = 0; i < m; i++) {
+    for (size_t i = 0; i < m && !r->disp; i++) {
         t->pos[i] = lambda * x[i];
         if (t->pos_basal) t->pos_basal[i] = lambda * x[r->ib + i];
     }
