@@ -59,4 +59,11 @@ grep -qw "p0_sweep" dry2.log && grep -qw "figS2" dry2.log && ! grep -qw "generat
 run -n -p "$fig.png" --config bin="$BUILD" 'minimizer={d0.437: newton}' > dry3.log 2>&1 || { cat dry3.log; exit 1; }
 grep -qw "p0_sweep" dry3.log && grep -q -- "--minimizer newton --max-steps 2000" dry3.log && ! grep -qw "generate" dry3.log \
   || { cat dry3.log; echo "FAIL: minimizer={d0.437: newton} should redo the p0 sweep with --minimizer newton"; exit 1; }
+# per model: {projected: newton} reaches the (projected) p0 sweep, {vae: newton} does not
+run -n -p "$fig.png" --config bin="$BUILD" 'minimizer={d0.437: {projected: newton}}' > dry4.log 2>&1 || { cat dry4.log; exit 1; }
+grep -q -- "--minimizer newton" dry4.log \
+  || { cat dry4.log; echo "FAIL: minimizer={d0.437: {projected: newton}} should reach the p0 sweep"; exit 1; }
+run -n -p "$fig.png" --config bin="$BUILD" 'minimizer={d0.437: {vae: newton}}' > dry5.log 2>&1 || { cat dry5.log; exit 1; }
+grep -q "Nothing to be done" dry5.log && ! grep -q -- "--minimizer newton" dry5.log \
+  || { cat dry5.log; echo "FAIL: minimizer={d0.437: {vae: newton}} should leave the projected p0 sweep alone"; exit 1; }
 echo "PASS"

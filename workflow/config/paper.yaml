@@ -25,12 +25,18 @@ levels: [d0.493, d0.437, d0.213]
 ordered: hex
 disordered: d0.437
 
-# Minimizer per tissue, for the sweeps newton supports (projected model; symmetric prisms without a
-# free box); FIRE (the tool's default) elsewhere (free box, asymmetric). On the ordered lattice
-# newton is 64x faster with the same result; on the disordered d0.437 sample a projected xi sweep
-# (S0 5.9, 29 states) took 16.9 s CPU with newton and 95 s with FIRE, the same energies to 1e-14 in
-# 26 states, 3 in other local minima (~1e-5) (docs/workflow.md).
-minimizer: {hex: newton, d0.493: newton, d0.437: newton, d0.213: newton}
+# Minimizer per tissue (and per model: {projected: M, vae: M}), for the sweeps newton supports
+# (projected model; symmetric prisms without a free box); FIRE (the tool's default) elsewhere. On the
+# ordered lattice newton is 64x faster with the same result; on the disordered d0.437 sample a
+# projected xi sweep (S0 5.9, 29 states) took 16.9 s CPU with newton and 95 s with FIRE, the same
+# energies to 1e-14 in 26 states, 3 in other local minima (~1e-5) (docs/workflow.md). The 3D sweeps
+# of disordered tissues stay on FIRE: there Newton can end in a stuck state next to the crossings
+# (docs/relax3d.md).
+minimizer:
+  hex: newton
+  d0.493: {projected: newton}
+  d0.437: {projected: newton}
+  d0.213: {projected: newton}
 newton_max_steps: 2000
 
 projected: {perturb: 1.0e-3, ftol: 1.0e-12, max_steps: 1000000, seed: 1}
