@@ -76,6 +76,11 @@ void ev_minimize_free(ev_minimize *m); /* NULL is a no-op */
 struct ev_sparse;
 typedef int (*ev_minimize_hess)(const double *x, struct ev_sparse *K, double *B, double *D, void *params);
 int ev_minimize_set_hessian(ev_minimize *m, ev_minimize_hess hess, struct ev_sparse *K);
+/* Newton: a check of trial steps x -> xt [n] (1 = evaluate, 0 = shorten the
+ * step; ev_newton_admissible), called with the params given to init. Call
+ * after ev_minimize_set_hessian. EV_EINVAL otherwise. */
+typedef int (*ev_minimize_admissible)(const double *x, const double *xt, void *params);
+int ev_minimize_set_admissible(ev_minimize *m, ev_minimize_admissible adm);
 
 /* Start from x0[n] (copied); evaluates f and g once. opts NULL = defaults.
  * The fdf/params pair must stay valid until the next init or free. */

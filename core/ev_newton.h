@@ -38,10 +38,17 @@ typedef ev_minimize_hess ev_newton_hess;
 
 typedef struct ev_newton ev_newton;
 
+/* Optional check of a trial step x -> xt (both [n]): 1 to evaluate it, 0 to
+ * treat it like a failed evaluation (the line search halves the step). */
+typedef int (*ev_newton_admissible)(const double *x, const double *xt, void *params);
+
 /* n unknowns, 2*npair of them vertex coordinates; K is the caller's matrix
  * (order 2*npair), borrowed until free. NULL on failure. */
 ev_newton *ev_newton_alloc(size_t n, size_t npair, ev_sparse *K);
 void ev_newton_free(ev_newton *w); /* NULL is a no-op; does not free K */
+/* Install (or, with NULL, remove) the step check; called with the params of
+ * ev_newton_iterate. */
+void ev_newton_set_admissible(ev_newton *w, ev_newton_admissible adm);
 /* mu back to the floor (the factor is kept). */
 void ev_newton_reset(ev_newton *w);
 

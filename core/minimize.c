@@ -139,6 +139,13 @@ int ev_minimize_set_hessian(ev_minimize *m, ev_minimize_hess hess, struct ev_spa
     return EV_OK;
 }
 
+int ev_minimize_set_admissible(ev_minimize *m, ev_minimize_admissible adm)
+{
+    if (!m->nw) return ev_error_set(EV_EINVAL, "a step check needs the newton minimizer with its Hessian");
+    ev_newton_set_admissible(m->nw, adm);
+    return EV_OK;
+}
+
 /* GSL adaptors with a one-point cache (GSL asks for f and df at the same x). */
 static int cached_eval(ev_minimize *m, const gsl_vector *x)
 {

@@ -25,6 +25,7 @@ struct ev_newton {
     double floor;   /* EV_NEWTON_MU_FLOOR * max|diag| of the last Hessian */
     double fmu;     /* damping of the current factor */
     int have_factor, refresh;
+    ev_newton_admissible adm; /* NULL: every trial is evaluated */
 };
 
 ev_newton *ev_newton_alloc(size_t n, size_t npair, ev_sparse *K)
@@ -75,6 +76,13 @@ void ev_newton_free(ev_newton *w)
 }
 
 void ev_newton_reset(ev_newton *w) { w->mu = 0.0; }
+
+void ev_newton_set_admissible(ev_newton *w, ev_newton_admissible adm) { w->adm = adm; }
+
+static int admissible(const ev_newton *w, const double *x, const double *xt, void *params)
+{
+    return !w->adm || w->adm(x, xt, params);
+}
 
 /* Solve the bordered system with K + mu I factored: p = -(H + mu I)^-1 g.
  * EV_ENOCONV when the Schur complement is not positive definite. */
@@ -170,6 +178,7 @@ static int line_search(ev_newton *w, ev_minimize_fdf fdf, void *params, double m
     const double slack = EV_MIN_EPS_F * fabs(f0);
     for (int q = 0; q < LS_MAX; q++, a *= 0.5) {
         for (size_t i = 0; i < n; i++) w->xt[i] = x[i] + a * w->p[i];
+        if (!admissible(w, x, w->xt, params)) continue;
         (*nevals)++;
         int st = fdf(w->xt, ft, w->gt, params);
         if (st == EV_ENOCONV) continue; /* e.g. a non-positive height: shorter step */
@@ -182,6 +191,7 @@ static int line_search(ev_newton *w, ev_minimize_fdf fdf, void *params, double m
             for (int e = 0; expand && armijo && q == 0 && e < LS_EXPAND && 2.0 * a <= amax; e++) {
                 double a2 = 2.0 * a, f2;
                 for (size_t i = 0; i < n; i++) w->x2[i] = x[i] + a2 * w->p[i];
+                if (!admissible(w, x, w->x2, params)) break;
                 (*nevals)++;
                 int st2 = fdf(w->x2, &f2, w->g2, params);
                 if (st2 && st2 != EV_ENOCONV) return -st2;
@@ -248,6 +258,7 @@ static int negative_curvature(ev_newton *w, ev_minimize_fdf fdf, void *params, d
     if (!isfinite(a)) return 0;
     for (int q = 0; q < 12; q++, a *= 0.5) {
         for (size_t i = 0; i < n; i++) w->x2[i] = x[i] + sgn * a * v[i];
+        if (!admissible(w, x, w->x2, params)) continue;
         (*nevals)++;
         int st = fdf(w->x2, fn, w->g2, params);
         if (st == EV_ENOCONV) continue;

@@ -74,6 +74,30 @@ static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *p
     return EV_OK;
 }
 
+/* Newton's step check: no side may shrink below EV_RELAX_SIDE_SHRINK of its
+ * length, or turn by more than 90 degrees, in one step. A fixed-topology
+ * network has a cusp where a side reaches zero length (the perimeter term
+ * is not differentiable there, and no force vanishes): without the check a
+ * long damped Newton step near a crossing could jump into it, and the state
+ * then stayed at max force ~0.06 (measured on the d0.437 sample, 3D xi
+ * sweep, xi = 1.27, shortest side 1e-10 sqrt(A)). Positions are
+ * displacements (r->disp, always the case with Newton). */
+#define EV_RELAX_SIDE_SHRINK 0.25
+static int side_check(const double *x, const double *xt, void *params)
+{
+    const ev_relax *r = params;
+    const ev_tissue *t = r->t;
+    if (!r->disp) return 1;
+    for (int e = 0; e < t->ne; e++) {
+        int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
+        double dx = r->eref[2 * e] + (x[2 * b] - x[2 * a]), dy = r->eref[2 * e + 1] + (x[2 * b + 1] - x[2 * a + 1]);
+        double tx = r->eref[2 * e] + (xt[2 * b] - xt[2 * a]), ty = r->eref[2 * e + 1] + (xt[2 * b + 1] - xt[2 * a + 1]);
+        double l2 = dx * dx + dy * dy, t2 = tx * tx + ty * ty;
+        if (!(dx * tx + dy * ty > 0.0) || t2 < EV_RELAX_SIDE_SHRINK * EV_RELAX_SIDE_SHRINK * l2) return 0;
+    }
+    return 1;
+}
+
 static void scale_inplane(ev_tissue *t, double lambda)
 {
     for (int i = 0; i < 2 * t->nv; i++) {
@@ -155,7 +179,8 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
             goto fail;
         }
         r->K = ev_hessian_pattern(r->t);
-        if (!r->K || ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K))
+        if (!r->K || ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
+            ev_minimize_set_admissible(r->min, side_check))
             goto fail;
     }
     r->rng = gsl_rng_alloc(gsl_rng_mt19937);
