@@ -103,8 +103,18 @@ long ev_minimize_evaluations(const ev_minimize *m);  /* fdf calls since init */
 double ev_minimize_stiffness(const ev_minimize *m);
 double ev_minimize_dt_max(const ev_minimize *m);
 
-/* 1 when the last ev_minimize_run stopped because the method stalled. */
+/* Why the last ev_minimize_run stopped without converging: 0 (converged, or
+ * max_steps), EV_MIN_STALLED (the method made no progress) or
+ * EV_MIN_MONITORED (the monitor asked to stop). */
+#define EV_MIN_STALLED 1
+#define EV_MIN_MONITORED 2
 int ev_minimize_stalled(const ev_minimize *m);
+
+/* A check that ev_minimize_run makes every `every` iterations on the current
+ * point x [n] (called with the params given to init): nonzero stops the run
+ * (not converged, ev_minimize_stalled = EV_MIN_MONITORED). NULL removes it. */
+typedef int (*ev_minimize_monitor)(const double *x, void *params);
+void ev_minimize_set_monitor(ev_minimize *m, ev_minimize_monitor fn, long every);
 
 /* Max force of a gradient g[n] with the grouping above. */
 double ev_minimize_force_norm(size_t n, size_t npair, const double *g);

@@ -30,7 +30,9 @@ struct ev_minimize {
     gsl_multimin_function_fdf gf;
     double *cx, *cg, cf; /* cache of the last evaluation */
     int cvalid, stalls;
-    int stalled;       /* the last run ended because the method made no progress */
+    int stalled;       /* why the last run stopped unconverged: 0, EV_MIN_STALLED, EV_MIN_MONITORED */
+    ev_minimize_monitor monitor; /* NULL: none */
+    long monitor_every;
     double lmax;       /* FIRE: Hessian's largest eigenvalue estimated at init */
     /* L-BFGS */
     ev_lbfgs *lb;
@@ -408,6 +410,12 @@ long ev_minimize_iterations(const ev_minimize *m) { return m->iter; }
 long ev_minimize_evaluations(const ev_minimize *m) { return m->nevals; }
 int ev_minimize_stalled(const ev_minimize *m) { return m->stalled; }
 
+void ev_minimize_set_monitor(ev_minimize *m, ev_minimize_monitor fn, long every)
+{
+    m->monitor = fn;
+    m->monitor_every = every > 0 ? every : 1;
+}
+
 int ev_minimize_run(ev_minimize *m, double ftol, long max_steps, int *converged)
 {
     *converged = 0;
@@ -416,11 +424,15 @@ int ev_minimize_run(ev_minimize *m, double ftol, long max_steps, int *converged)
         if (m->iter >= max_steps) return EV_OK;
         int st = ev_minimize_iterate(m);
         if (st == EV_ENOCONV) {
-            m->stalled = 1;
+            m->stalled = EV_MIN_STALLED;
             return EV_OK;
         }
         if (st) return st;
         if (!isfinite(m->f)) return ev_error_set(EV_ENOCONV, "minimization diverged (energy %g)", m->f);
+        if (m->monitor && m->iter % m->monitor_every == 0 && !ev_minimize_test(m, ftol) && m->monitor(m->x, m->params)) {
+            m->stalled = EV_MIN_MONITORED;
+            return EV_OK;
+        }
     }
     *converged = 1;
     return EV_OK;

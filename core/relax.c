@@ -31,6 +31,8 @@ struct ev_relax {
     int disp;            /* positions are unknowns as displacements from ref (see pack) */
     double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
     double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
+    int collapse_strikes;/* consecutive monitor checks with a collapsed side */
+    double shortest;     /* shortest side at the last check [sqrt(A)] */
 };
 
 static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
@@ -96,6 +98,48 @@ static int side_check(const double *x, const double *xt, void *params)
         if (!(dx * tx + dy * ty > 0.0) || t2 < EV_RELAX_SIDE_SHRINK * EV_RELAX_SIDE_SHRINK * l2) return 0;
     }
     return 1;
+}
+
+/* The shortest apical side of the unknowns x, in units of sqrt(box area / N)
+ * (the free box: of the reference box, in whose frame x lives). */
+static double shortest_side(const ev_relax *r, const double *x)
+{
+    const ev_tissue *t = r->t;
+    const double *box = r->p.free_box ? r->ref_box : t->box;
+    double l2 = INFINITY;
+    for (int e = 0; e < t->ne; e++) {
+        int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
+        double dx = x[2 * b] - x[2 * a], dy = x[2 * b + 1] - x[2 * a + 1];
+        if (r->disp) {
+            dx += r->eref[2 * e];
+            dy += r->eref[2 * e + 1];
+        } else {
+            dx -= box[0] * round(dx / box[0]);
+            dy -= box[1] * round(dy / box[1]);
+        }
+        l2 = fmin(l2, dx * dx + dy * dy);
+    }
+    return sqrt(l2 / (box[0] * box[1] / t->nc));
+}
+
+/* The run monitor (every EV_RELAX_COLLAPSE_EVERY iterations): stop when a
+ * side has stayed shorter than EV_RELAX_COLLAPSED sqrt(A) at two checks in a
+ * row. With the topology fixed, a side that the energy drives to zero length
+ * ends at a cusp of the perimeter term where no force balance exists, so the
+ * state can never meet ftol (measured: projected xi sweeps of the d0.493
+ * sample at xi = 2.14-2.24 sat at max force 0.1-0.7 with a side of length 0
+ * until Newton's 2000-iteration cap). The state is reported not converged. */
+#define EV_RELAX_COLLAPSED 1e-9
+#define EV_RELAX_COLLAPSE_EVERY 50
+static int collapse_monitor(const double *x, void *params)
+{
+    ev_relax *r = params;
+    r->shortest = shortest_side(r, x);
+    if (!(r->shortest < EV_RELAX_COLLAPSED)) {
+        r->collapse_strikes = 0;
+        return 0;
+    }
+    return ++r->collapse_strikes >= 2;
 }
 
 static void scale_inplane(ev_tissue *t, double lambda)
@@ -170,6 +214,7 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     }
     r->min = ev_minimize_alloc(p->method, r->ndof, r->npair);
     if (!r->min) goto fail;
+    ev_minimize_set_monitor(r->min, collapse_monitor, EV_RELAX_COLLAPSE_EVERY);
     r->ws = ev_prism_ws_alloc(r->t);
     if (!r->ws) goto fail;
     if (p->method == EV_MIN_NEWTON) {
@@ -364,6 +409,8 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
 {
     pack(r);
     ev_minimize_fdf fdf = r->p.model == EV_MODEL_PROJECTED ? fdf_projected : fdf_vae;
+    r->collapse_strikes = 0;
+    r->shortest = NAN;
     int st = ev_minimize_init(r->min, fdf, r, r->x, &r->p.mopts);
     if (!st) st = ev_minimize_run(r->min, r->p.ftol, r->p.max_steps, converged);
     unpack(r, ev_minimize_x(r->min));

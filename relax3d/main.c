@@ -86,7 +86,12 @@ static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, i
     if (!row->converged) {
         c->nfail++;
         if (c->prog.enabled && c->prog.last >= 0) fputc('\n', stderr);
-        if (stalled)
+        if (stalled == EV_MIN_MONITORED)
+            fprintf(stderr, "%s: warning: state at %s = %.10g NOT converged: a side collapsed to zero length (below "
+                            "1e-9 sqrt(A); fixed topology, no force balance) after %ld iterations, max force %.3g > "
+                            "ftol %.3g (converged = 0)\n",
+                    prog, c->cname, row->control, row->iterations, row->max_force, c->ftol);
+        else if (stalled)
             fprintf(stderr, "%s: warning: state at %s = %.10g NOT converged: the minimizer stalled after %ld iterations "
                             "with max force %.3g > ftol %.3g (converged = 0)\n",
                     prog, c->cname, row->control, row->iterations, row->max_force, c->ftol);

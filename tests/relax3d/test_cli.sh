@@ -78,6 +78,13 @@ cmp -s "$T/a.h5" "$T/b.h5" && ok "same inputs, same bytes" || bad "output differ
 "$R" "$T/d.h5" --S0 5.8 --xi 0.9 --asymmetric --perturb 0.01 -o "$T/asym.h5" --quiet || bad "asymmetric run"
 "$R" "$T/d.h5" --S0 5.8 --xi 0.9 --max-steps 3 -o "$T/cap.h5" 2> "$T/se"; rc=$?
 [ $rc -eq 0 ] && grep -q "NOT converged" "$T/se" && ok "capped state warns" || bad "capped state: rc $rc $(cat "$T/se")"
+# a side that the energy drives to zero length (fixed topology: a cusp) stops the run early: the
+# d0.493 reference sample at xi 2.12, S0 6.35 (measured: FIRE stops there too, after ~9e4 iterations)
+S=${EPIVAE_SOURCE:?}/data/tissue_d0.493.h5
+"$R" "$S" --model projected --S0 6.35 --gamma 0 --xi 2.12 --perturb 0.001 --seed 1 --minimizer newton \
+    -o "$T/cusp.h5" --quiet 2> "$T/se"; rc=$?
+[ $rc -eq 0 ] && grep -q "NOT converged: a side collapsed to zero length" "$T/se" && ok "collapsed side stops the run" \
+    || bad "collapsed side: rc $rc $(cat "$T/se")"
 
 PY=/usr/bin/python3
 if [ -x $PY ] && $PY -c "import h5py" 2>/dev/null; then
@@ -128,6 +135,8 @@ e = h5py.File(T + "/asym.h5", "r")
 check(abs(e["sweep/xi"][0] - 0.9) < 1e-12, "xi nominal recorded")
 cap = h5py.File(T + "/cap.h5", "r")["sweep"]
 check(cap["converged"][0] == 0 and cap["iterations"][0] == 3, "capped state: converged = 0, iterations = 3")
+cu = h5py.File(T + "/cusp.h5", "r")["sweep"]
+check(cu["converged"][0] == 0 and 100 <= cu["iterations"][0] < 2000, "collapsed side: converged = 0, stopped before the cap")
 sys.exit(1 if bad else 0)
 PYEOF
 else

@@ -6,7 +6,10 @@
  * x = 0 an unchecked Newton step lands on c in one step (|step| = 1.2); with
  * a check that refuses any coordinate moving more than 0.3, every accepted
  * step moves each coordinate <= 0.3, the check sees every trial, and the
- * minimum is still reached. Without the move cap (max_move 0). */
+ * minimum is still reached. Without the move cap (max_move 0).
+ * The run monitor (ev_minimize_set_monitor): a monitor that asks to stop once
+ * x[0] > 0.5 ends the run there, not converged, with ev_minimize_stalled =
+ * EV_MIN_MONITORED, and is called every `every` iterations only. */
 #include "epivae.h"
 #include "../ev_test.h"
 
@@ -49,6 +52,39 @@ static int check(const double *x, const double *xt, void *params)
             return 0;
         }
     return 1;
+}
+
+static long monitor_calls;
+static int stop_past_half(const double *x, void *params)
+{
+    (void)params;
+    monitor_calls++;
+    return x[0] > 0.5;
+}
+
+static void check_monitor(void)
+{
+    const int adj_ptr[3] = {0, 1, 2}, adj[2] = {1, 0};
+    ev_sparse *S = ev_sparse_alloc_graph(NPAIR, 2, adj_ptr, adj);
+    ev_minimize *m = ev_minimize_alloc(EV_MIN_NEWTON, N, NPAIR);
+    ev_minimize_set_hessian(m, hess, S);
+    ev_minimize_set_admissible(m, check);
+    ev_minimize_set_monitor(m, stop_past_half, 2);
+    ev_minimize_opts o;
+    ev_minimize_defaults(EV_MIN_NEWTON, &o);
+    o.max_move = 0.0;
+    double x0[N] = {0};
+    ev_minimize_init(m, fdf, NULL, x0, &o);
+    int conv = 1;
+    CHECK(ev_minimize_run(m, 1e-12, 100, &conv) == EV_OK, "run failed: %s", ev_error_message());
+    long it = ev_minimize_iterations(m);
+    CHECK(!conv && ev_minimize_stalled(m) == EV_MIN_MONITORED, "monitor: converged %d, stalled %d", conv,
+          ev_minimize_stalled(m));
+    CHECK(ev_minimize_x(m)[0] > 0.5 && it % 2 == 0 && monitor_calls == it / 2,
+          "monitor: x0 %.3g after %ld iterations, %ld calls", ev_minimize_x(m)[0], it, monitor_calls);
+    fprintf(stderr, "monitor stopped the run after %ld iterations (x0 = %.3g)\n", it, ev_minimize_x(m)[0]);
+    ev_minimize_free(m);
+    ev_sparse_free(S);
 }
 
 static double run(int with_check, double *first_step, double *max_step, long *iters)
@@ -98,5 +134,6 @@ int main(void)
     CHECK(refused > 0 && checks > refused, "checked: %ld checks, %ld refused", checks, refused);
     fprintf(stderr, "checked: largest step %.3g, %ld iterations, %ld checks (%ld refused)\n", maxs, it, checks,
             refused);
+    check_monitor();
     return ev_test_finish("test_newton_check");
 }
