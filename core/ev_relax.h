@@ -80,8 +80,11 @@ int ev_relax_set_control(ev_relax *r, int control, double value);
  * outcome (a state stopped at max_steps, or stalled, has *converged = 0).
  * *stalled (may be NULL) = EV_MIN_STALLED when the method stopped making
  * progress, EV_MIN_MONITORED when it was stopped because an apical side
- * collapsed (shorter than 1e-9 sqrt(A) at two checks 50 iterations apart: a
- * fixed-topology cusp, where no force balance exists), else 0. */
+ * collapsed (shorter than EV_RELAX_COLLAPSED sqrt(A), A = box area / N, at two
+ * checks EV_RELAX_COLLAPSE_EVERY iterations apart: a fixed-topology cusp,
+ * where no force balance exists), else 0. */
+#define EV_RELAX_COLLAPSED 1e-9
+#define EV_RELAX_COLLAPSE_EVERY 50
 int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iterations, int *stalled);
 
 /* Fill row from the current state (the outcome fields are left alone). */

@@ -421,6 +421,10 @@ int ev_minimize_run(ev_minimize *m, double ftol, long max_steps, int *converged)
     *converged = 0;
     m->stalled = 0;
     while (!ev_minimize_test(m, ftol)) {
+        if (m->monitor && m->iter > 0 && m->iter % m->monitor_every == 0 && m->monitor(m->x, m->params)) {
+            m->stalled = EV_MIN_MONITORED;
+            return EV_OK;
+        }
         if (m->iter >= max_steps) return EV_OK;
         int st = ev_minimize_iterate(m);
         if (st == EV_ENOCONV) {
@@ -429,10 +433,6 @@ int ev_minimize_run(ev_minimize *m, double ftol, long max_steps, int *converged)
         }
         if (st) return st;
         if (!isfinite(m->f)) return ev_error_set(EV_ENOCONV, "minimization diverged (energy %g)", m->f);
-        if (m->monitor && m->iter % m->monitor_every == 0 && !ev_minimize_test(m, ftol) && m->monitor(m->x, m->params)) {
-            m->stalled = EV_MIN_MONITORED;
-            return EV_OK;
-        }
     }
     *converged = 1;
     return EV_OK;

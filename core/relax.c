@@ -32,7 +32,6 @@ struct ev_relax {
     double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
     double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
     int collapse_strikes;/* consecutive monitor checks with a collapsed side */
-    double shortest;     /* shortest side at the last check [sqrt(A)] */
 };
 
 static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
@@ -83,59 +82,68 @@ static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *p
  * long damped Newton step near a crossing could jump into it, and the state
  * then stayed at max force ~0.06 (measured on the d0.437 sample, 3D xi
  * sweep, xi = 1.27, shortest side 1e-10 sqrt(A)). Positions are
- * displacements (r->disp, always the case with Newton). */
+ * displacements (r->disp) in every run Newton supports. */
 #define EV_RELAX_SIDE_SHRINK 0.25
+
+/* The box in whose frame the position unknowns live (the free box: the
+ * reference box; positions are lambda x). */
+static const double *unknowns_box(const ev_relax *r) { return r->p.free_box ? r->ref_box : r->t->box; }
+
+/* Apical side e (tail -> head) of the unknowns x into d[2]: eref + du with
+ * displacements, else the minimum image in box. */
+static void side_vector(const ev_relax *r, const double *x, const double *box, int e, double d[2])
+{
+    const int a = r->t->edge_v[2 * e], b = r->t->edge_v[2 * e + 1];
+    d[0] = x[2 * b] - x[2 * a];
+    d[1] = x[2 * b + 1] - x[2 * a + 1];
+    if (r->disp) {
+        d[0] += r->eref[2 * e];
+        d[1] += r->eref[2 * e + 1];
+    } else {
+        d[0] -= box[0] * round(d[0] / box[0]);
+        d[1] -= box[1] * round(d[1] / box[1]);
+    }
+}
+
 static int side_check(const double *x, const double *xt, void *params)
 {
     const ev_relax *r = params;
-    const ev_tissue *t = r->t;
-    if (!r->disp) return 1;
-    for (int e = 0; e < t->ne; e++) {
-        int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
-        double dx = r->eref[2 * e] + (x[2 * b] - x[2 * a]), dy = r->eref[2 * e + 1] + (x[2 * b + 1] - x[2 * a + 1]);
-        double tx = r->eref[2 * e] + (xt[2 * b] - xt[2 * a]), ty = r->eref[2 * e + 1] + (xt[2 * b + 1] - xt[2 * a + 1]);
-        double l2 = dx * dx + dy * dy, t2 = tx * tx + ty * ty;
-        if (!(dx * tx + dy * ty > 0.0) || t2 < EV_RELAX_SIDE_SHRINK * EV_RELAX_SIDE_SHRINK * l2) return 0;
+    const double *box = unknowns_box(r);
+    for (int e = 0; e < r->t->ne; e++) {
+        double d[2], dt[2];
+        side_vector(r, x, box, e, d);
+        side_vector(r, xt, box, e, dt);
+        double l2 = d[0] * d[0] + d[1] * d[1], t2 = dt[0] * dt[0] + dt[1] * dt[1];
+        if (!(d[0] * dt[0] + d[1] * dt[1] > 0.0) || t2 < EV_RELAX_SIDE_SHRINK * EV_RELAX_SIDE_SHRINK * l2) return 0;
     }
     return 1;
 }
 
-/* The shortest apical side of the unknowns x, in units of sqrt(box area / N)
- * (the free box: of the reference box, in whose frame x lives). */
+/* The shortest apical side of the unknowns x, in units of sqrt(box area / N). */
 static double shortest_side(const ev_relax *r, const double *x)
 {
-    const ev_tissue *t = r->t;
-    const double *box = r->p.free_box ? r->ref_box : t->box;
+    const double *box = unknowns_box(r);
     double l2 = INFINITY;
-    for (int e = 0; e < t->ne; e++) {
-        int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
-        double dx = x[2 * b] - x[2 * a], dy = x[2 * b + 1] - x[2 * a + 1];
-        if (r->disp) {
-            dx += r->eref[2 * e];
-            dy += r->eref[2 * e + 1];
-        } else {
-            dx -= box[0] * round(dx / box[0]);
-            dy -= box[1] * round(dy / box[1]);
-        }
-        l2 = fmin(l2, dx * dx + dy * dy);
+    for (int e = 0; e < r->t->ne; e++) {
+        double d[2];
+        side_vector(r, x, box, e, d);
+        l2 = fmin(l2, d[0] * d[0] + d[1] * d[1]);
     }
-    return sqrt(l2 / (box[0] * box[1] / t->nc));
+    return sqrt(l2 / (box[0] * box[1] / r->t->nc));
 }
 
-/* The run monitor (every EV_RELAX_COLLAPSE_EVERY iterations): stop when a
- * side has stayed shorter than EV_RELAX_COLLAPSED sqrt(A) at two checks in a
- * row. With the topology fixed, a side that the energy drives to zero length
- * ends at a cusp of the perimeter term where no force balance exists, so the
- * state can never meet ftol (measured: projected xi sweeps of the d0.493
- * sample at xi = 2.14-2.24 sat at max force 0.1-0.7 with a side of length 0
- * until Newton's 2000-iteration cap). The state is reported not converged. */
-#define EV_RELAX_COLLAPSED 1e-9
-#define EV_RELAX_COLLAPSE_EVERY 50
+/* The run monitor (every EV_RELAX_COLLAPSE_EVERY iterations, ev_relax.h):
+ * stop when a side has stayed shorter than EV_RELAX_COLLAPSED sqrt(A) at two
+ * checks in a row. With the topology fixed, a side that the energy drives to
+ * zero length ends at a cusp of the perimeter term where no force balance
+ * exists, so the state can never meet ftol (measured: projected xi sweeps of
+ * the d0.493 sample at xi = 2.14-2.24 sat at max force 0.1-0.7 with a side of
+ * length 0 until Newton's 2000-iteration cap). The state is reported not
+ * converged. */
 static int collapse_monitor(const double *x, void *params)
 {
     ev_relax *r = params;
-    r->shortest = shortest_side(r, x);
-    if (!(r->shortest < EV_RELAX_COLLAPSED)) {
+    if (!(shortest_side(r, x) < EV_RELAX_COLLAPSED)) {
         r->collapse_strikes = 0;
         return 0;
     }
@@ -348,18 +356,17 @@ static void unpack(ev_relax *r, const double *x)
 {
     ev_tissue *t = r->t;
     size_t m = (size_t)t->nv * 2;
+    const double lambda = r->p.model == EV_MODEL_VAE && r->p.free_box ? exp(x[r->is] / r->sq) : 1.0;
     if (r->disp) {
         for (size_t i = 0; i < m; i++) t->pos[i] = r->ref[i] + x[i];
         r->ws->eref = NULL;
-    } else if (r->p.model == EV_MODEL_PROJECTED) {
-        memcpy(t->pos, x, m * sizeof *x);
+    } else { /* 3D: asymmetric, SM I geometry or free box (the projected model is always disp) */
+        for (size_t i = 0; i < m; i++) {
+            t->pos[i] = lambda * x[i];
+            if (t->pos_basal) t->pos_basal[i] = lambda * x[r->ib + i];
+        }
     }
     if (r->p.model == EV_MODEL_PROJECTED) return;
-    double lambda = r->p.free_box ? exp(x[r->is] / r->sq) : 1.0;
-    for (size_t i = 0; i < m && !r->disp; i++) {
-        t->pos[i] = lambda * x[i];
-        if (t->pos_basal) t->pos_basal[i] = lambda * x[r->ib + i];
-    }
     if (r->p.free_box) {
         t->box[0] = lambda * r->ref_box[0];
         t->box[1] = lambda * r->ref_box[1];
@@ -410,7 +417,6 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
     pack(r);
     ev_minimize_fdf fdf = r->p.model == EV_MODEL_PROJECTED ? fdf_projected : fdf_vae;
     r->collapse_strikes = 0;
-    r->shortest = NAN;
     int st = ev_minimize_init(r->min, fdf, r, r->x, &r->p.mopts);
     if (!st) st = ev_minimize_run(r->min, r->p.ftol, r->p.max_steps, converged);
     unpack(r, ev_minimize_x(r->min));

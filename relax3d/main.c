@@ -80,6 +80,9 @@ typedef struct report_ctx {
     int nfail;
 } report_ctx;
 
+#define STR_(x) #x
+#define STR(x) STR_(x) /* a macro's value as a string literal */
+
 static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, int total)
 {
     report_ctx *c = vctx;
@@ -88,8 +91,8 @@ static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, i
         if (c->prog.enabled && c->prog.last >= 0) fputc('\n', stderr);
         if (stalled == EV_MIN_MONITORED)
             fprintf(stderr, "%s: warning: state at %s = %.10g NOT converged: a side collapsed to zero length (below "
-                            "1e-9 sqrt(A); fixed topology, no force balance) after %ld iterations, max force %.3g > "
-                            "ftol %.3g (converged = 0)\n",
+                            STR(EV_RELAX_COLLAPSED) " sqrt(A); fixed topology, no force balance) after %ld iterations, "
+                            "max force %.3g > ftol %.3g (converged = 0)\n",
                     prog, c->cname, row->control, row->iterations, row->max_force, c->ftol);
         else if (stalled)
             fprintf(stderr, "%s: warning: state at %s = %.10g NOT converged: the minimizer stalled after %ld iterations "

@@ -62,19 +62,29 @@ static int stop_past_half(const double *x, void *params)
     return x[0] > 0.5;
 }
 
-static void check_monitor(void)
+/* A Newton minimizer of the toy problem from x = 0 without a move cap, with
+ * the step check when with_check; *S receives the sparse Hessian to free. */
+static ev_minimize *toy_newton(int with_check, ev_sparse **S)
 {
     const int adj_ptr[3] = {0, 1, 2}, adj[2] = {1, 0};
-    ev_sparse *S = ev_sparse_alloc_graph(NPAIR, 2, adj_ptr, adj);
+    *S = ev_sparse_alloc_graph(NPAIR, 2, adj_ptr, adj);
     ev_minimize *m = ev_minimize_alloc(EV_MIN_NEWTON, N, NPAIR);
-    ev_minimize_set_hessian(m, hess, S);
-    ev_minimize_set_admissible(m, check);
-    ev_minimize_set_monitor(m, stop_past_half, 2);
+    CHECK(*S && m, "alloc failed: %s", ev_error_message());
+    CHECK(ev_minimize_set_hessian(m, hess, *S) == EV_OK, "set_hessian: %s", ev_error_message());
+    if (with_check) CHECK(ev_minimize_set_admissible(m, check) == EV_OK, "set_admissible: %s", ev_error_message());
     ev_minimize_opts o;
     ev_minimize_defaults(EV_MIN_NEWTON, &o);
     o.max_move = 0.0;
     double x0[N] = {0};
     ev_minimize_init(m, fdf, NULL, x0, &o);
+    return m;
+}
+
+static void check_monitor(void)
+{
+    ev_sparse *S;
+    ev_minimize *m = toy_newton(1, &S);
+    ev_minimize_set_monitor(m, stop_past_half, 2);
     int conv = 1;
     CHECK(ev_minimize_run(m, 1e-12, 100, &conv) == EV_OK, "run failed: %s", ev_error_message());
     long it = ev_minimize_iterations(m);
@@ -89,17 +99,9 @@ static void check_monitor(void)
 
 static double run(int with_check, double *first_step, double *max_step, long *iters)
 {
-    const int adj_ptr[3] = {0, 1, 2}, adj[2] = {1, 0};
-    ev_sparse *S = ev_sparse_alloc_graph(NPAIR, 2, adj_ptr, adj);
-    ev_minimize *m = ev_minimize_alloc(EV_MIN_NEWTON, N, NPAIR);
-    CHECK(S && m, "alloc failed: %s", ev_error_message());
-    CHECK(ev_minimize_set_hessian(m, hess, S) == EV_OK, "set_hessian: %s", ev_error_message());
-    if (with_check) CHECK(ev_minimize_set_admissible(m, check) == EV_OK, "set_admissible: %s", ev_error_message());
-    ev_minimize_opts o;
-    ev_minimize_defaults(EV_MIN_NEWTON, &o);
-    o.max_move = 0.0;
-    double x0[N] = {0}, prev[N] = {0};
-    ev_minimize_init(m, fdf, NULL, x0, &o);
+    ev_sparse *S;
+    ev_minimize *m = toy_newton(with_check, &S);
+    double prev[N];
     *max_step = 0.0;
     *first_step = NAN;
     for (*iters = 0; *iters < 100 && !ev_minimize_test(m, 1e-12); (*iters)++) {
