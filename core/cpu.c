@@ -1,6 +1,9 @@
 /* ev_cpu — see ev_cpu.h. */
 #include "ev_cpu.h"
 
+#include <stdlib.h>
+#include <string.h>
+
 int ev_cpu_avx2(void)
 {
 #if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__))
@@ -8,6 +11,22 @@ int ev_cpu_avx2(void)
     if (flag < 0) {
         __builtin_cpu_init();
         flag = __builtin_cpu_supports("avx2") ? 1 : 0;
+    }
+    return flag;
+#else
+    return 0;
+#endif
+}
+
+int ev_cpu_avx512(void)
+{
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+    static int flag = -1;
+    if (flag < 0) {
+        __builtin_cpu_init();
+        flag = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") ? 1 : 0;
+        const char *e = getenv("EPIVAE_NO_AVX512");
+        if (e && *e && strcmp(e, "0") != 0) flag = 0;
     }
     return flag;
 #else

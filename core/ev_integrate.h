@@ -58,7 +58,7 @@ typedef struct ev_integrate_params {
     double t1_length;       /* new edge length / l_th (> 1 so it is not short again) */
     int t1_tension;         /* ev_integrate_t1_tension */
     unsigned long seed;     /* seeds the OU generator */
-    int rng;                /* ev_ou_rng_kind (EV_OU_RNG_XOSHIRO) */
+    int rng;                /* ev_ou_rng_kind (EV_OU_RNG_XOSHIRO_X8) */
     double history_interval;/* history sampling [time] (1) */
 } ev_integrate_params;
 

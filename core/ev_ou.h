@@ -8,11 +8,17 @@
  * for any dt. With sigma = 0 the tensions only decay and no number is drawn.
  *
  * Random numbers: one Gaussian per edge per step, in edge order, from a GSL
- * generator (gsl_rng, seeded with gsl_rng_set) of one of two kinds:
- *   EV_OU_RNG_XOSHIRO (default): ev_ou_rng_xoshiro256ss, xoshiro256** (Blackman
+ * generator (gsl_rng, seeded with gsl_rng_set) of one of three kinds:
+ *   EV_OU_RNG_XOSHIRO_X8 (default since 0.2.0): ev_ou_rng_xoshiro256ss_x8,
+ *     eight interleaved xoshiro256** streams (edge k draws from stream k mod
+ *     8) with the same ziggurat on the low 52 bits of each word, eight draws
+ *     side by side in AVX2 registers (~0.5 ns per Gaussian here; definition
+ *     and seeding in ou_x8.c; the scalar code gives the same bits);
+ *   EV_OU_RNG_XOSHIRO: ev_ou_rng_xoshiro256ss, xoshiro256** (Blackman
  *     & Vigna) registered as a gsl_rng_type, with this module's own 128-layer
  *     ziggurat (Marsaglia & Tsang's method, tables built at first use in double
- *     precision) drawing one 64-bit word per Gaussian inline (~1.5 ns);
+ *     precision) drawing one 64-bit word per Gaussian inline (~2.7 ns; the
+ *     default of 0.1.0, which made the samples in data/);
  *   EV_OU_RNG_GSL_TAUS2: gsl_rng_taus2 with gsl_ran_gaussian_ziggurat (~5.4 ns
  *     per Gaussian here, the reference).
  * Either way the state bytes (gsl_rng_state/gsl_rng_size) can be saved and
@@ -24,14 +30,19 @@
 
 #include <gsl/gsl_rng.h>
 #include <stddef.h>
+#include <stdint.h>
 
-enum ev_ou_rng_kind { EV_OU_RNG_XOSHIRO = 0, EV_OU_RNG_GSL_TAUS2 = 1 };
+enum ev_ou_rng_kind { EV_OU_RNG_XOSHIRO = 0, EV_OU_RNG_GSL_TAUS2 = 1, EV_OU_RNG_XOSHIRO_X8 = 2 };
 
 /* xoshiro256** as a GSL generator type: 32-bit output of gsl_rng_get (the
  * upper half of each 64-bit word), state = 4 x uint64; seeded by splitmix64. */
 extern const gsl_rng_type *ev_ou_rng_xoshiro256ss;
+/* Eight xoshiro256** streams as one GSL generator type: state = 8 x 4 x
+ * uint64 (component-major), seeded by one splitmix64 sequence; gsl_rng_get
+ * and gsl_rng_uniform use stream 0. */
+extern const gsl_rng_type *ev_ou_rng_xoshiro256ss_x8;
 
-/* Name <-> kind ("xoshiro256ss", "gsl-taus2"); -1 if unknown. */
+/* Name <-> kind ("xoshiro256ss-x8", "xoshiro256ss", "gsl-taus2"); -1 if unknown. */
 int ev_ou_rng_parse(const char *s);
 const char *ev_ou_rng_kind_name(int kind);
 
@@ -45,12 +56,15 @@ typedef struct ev_ou {
     double *x;      /* [n] tensions dgamma_j [energy / length] */
     double tau;     /* correlation time [time] */
     gsl_rng *rng;   /* owned */
+    int simd;       /* 1 (default): SIMD kernels where the processor has them; 0: scalar reference (same bits) */
+    int *pend_k;    /* xoshiro256ss-x8 only: [n + 8] scratch (edges whose draw is completed in pass 2) */
+    uint64_t *pend_w; /* ... and [n] their first words (both with 8 spare entries) */
     double dt_cached, decay, amp; /* e^(-dt/tau), sqrt(1 - e^(-2dt/tau)) for dt_cached */
 } ev_ou;
 
 /* n tensions, all zero; generator of the given kind seeded with seed. NULL on failure. */
 ev_ou *ev_ou_alloc_kind(int n, double tau, unsigned long seed, int kind);
-/* The default kind (EV_OU_RNG_XOSHIRO). */
+/* The default kind (EV_OU_RNG_XOSHIRO_X8). */
 ev_ou *ev_ou_alloc(int n, double tau, unsigned long seed);
 void ev_ou_free(ev_ou *ou); /* NULL is a no-op */
 ev_ou *ev_ou_copy(const ev_ou *ou); /* deep copy including generator state */

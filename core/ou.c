@@ -2,6 +2,7 @@
 #include "ev_ou.h"
 
 #include "ev_error.h"
+#include "zig_impl.h"
 
 #include <gsl/gsl_randist.h>
 #include <math.h>
@@ -11,37 +12,11 @@
 
 /* ---- xoshiro256** as a gsl_rng_type ---- */
 
-typedef struct xoshiro_state {
-    uint64_t s[4];
-} xoshiro_state;
-
-static inline uint64_t rotl64(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-static inline uint64_t xoshiro_next(xoshiro_state *st)
-{
-    uint64_t *s = st->s;
-    const uint64_t result = rotl64(s[1] * 5, 7) * 9;
-    const uint64_t t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl64(s[3], 45);
-    return result;
-}
-
 static void xoshiro_set(void *vstate, unsigned long seed)
 {
     xoshiro_state *st = vstate;
     uint64_t z = (uint64_t)seed;
-    for (int i = 0; i < 4; i++) { /* splitmix64 */
-        z += 0x9e3779b97f4a7c15ULL;
-        uint64_t x = z;
-        x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-        st->s[i] = x ^ (x >> 31);
-    }
+    for (int i = 0; i < 4; i++) st->s[i] = splitmix64_next(&z);
 }
 
 static unsigned long xoshiro_get(void *vstate) { return (unsigned long)(xoshiro_next(vstate) >> 32); }
@@ -56,65 +31,47 @@ int ev_ou_rng_parse(const char *s)
 {
     if (strcmp(s, "xoshiro256ss") == 0) return EV_OU_RNG_XOSHIRO;
     if (strcmp(s, "gsl-taus2") == 0) return EV_OU_RNG_GSL_TAUS2;
+    if (strcmp(s, "xoshiro256ss-x8") == 0) return EV_OU_RNG_XOSHIRO_X8;
     return -1;
 }
 
-const char *ev_ou_rng_kind_name(int kind) { return kind == EV_OU_RNG_GSL_TAUS2 ? "gsl-taus2" : "xoshiro256ss"; }
+const char *ev_ou_rng_kind_name(int kind)
+{
+    switch (kind) {
+    case EV_OU_RNG_XOSHIRO: return "xoshiro256ss";
+    case EV_OU_RNG_GSL_TAUS2: return "gsl-taus2";
+    case EV_OU_RNG_XOSHIRO_X8: return "xoshiro256ss-x8";
+    default: return "unknown";
+    }
+}
 
-/* ---- ziggurat for the standard normal ----
- * 128 layers of equal area V under f(x) = exp(-x^2/2) on x >= 0: layer 0 is
- * the base strip [0, R] x [0, f(R)] plus the tail x > R, of effective width
- * zx[0] = V / f(R); layer i >= 1 is [0, zx[i]] x [f(zx[i]), f(zx[i+1])] with
- * zx[1] = R, zx[i+1] = f^-1(f(zx[i]) + V / zx[i]) and zx[128] = 0. A draw picks
- * a layer and x = u zx[i]; x < zx[i+1] lies under f (accepted), otherwise the
- * wedge (or, in layer 0, the tail by Marsaglia's exponential method) is
- * tested. R and V are Marsaglia & Tsang's constants for 128 layers. */
-#define ZIG_N 128
-static double zx[ZIG_N + 1], zf[ZIG_N + 1];
+static const gsl_rng_type *kind_type(int kind)
+{
+    switch (kind) {
+    case EV_OU_RNG_XOSHIRO: return ev_ou_rng_xoshiro256ss;
+    case EV_OU_RNG_GSL_TAUS2: return gsl_rng_taus2;
+    case EV_OU_RNG_XOSHIRO_X8: return ev_ou_rng_xoshiro256ss_x8;
+    default: return NULL;
+    }
+}
+
+/* ---- ziggurat tables ---- */
+
+double ev_zig_x[ZIG_N + 1], ev_zig_f[ZIG_N + 1];
 static int zig_ready;
-static const double ZIG_R = 3.442619855899, ZIG_V = 9.91256303526217e-3;
 
-static void zig_init(void)
+void ev_zig_init(void)
 {
-    zx[0] = ZIG_V / exp(-0.5 * ZIG_R * ZIG_R);
-    zx[1] = ZIG_R;
+    if (zig_ready) return;
+    ev_zig_x[0] = ZIG_V / exp(-0.5 * ZIG_R * ZIG_R);
+    ev_zig_x[1] = ZIG_R;
     for (int i = 1; i < ZIG_N - 1; i++) {
-        double y = exp(-0.5 * zx[i] * zx[i]) + ZIG_V / zx[i];
-        zx[i + 1] = sqrt(-2.0 * log(y));
+        double y = exp(-0.5 * ev_zig_x[i] * ev_zig_x[i]) + ZIG_V / ev_zig_x[i];
+        ev_zig_x[i + 1] = sqrt(-2.0 * log(y));
     }
-    zx[ZIG_N] = 0.0;
-    for (int i = 0; i <= ZIG_N; i++) zf[i] = exp(-0.5 * zx[i] * zx[i]);
+    ev_zig_x[ZIG_N] = 0.0;
+    for (int i = 0; i <= ZIG_N; i++) ev_zig_f[i] = exp(-0.5 * ev_zig_x[i] * ev_zig_x[i]);
     zig_ready = 1;
-}
-
-/* The rare part of a draw: wedge test or tail for layer i at abscissa x
- * (from word w); returns 1 and *out on acceptance, 0 to start again. */
-static inline int zig_slow(xoshiro_state *st, int i, double x, double *out)
-{
-    if (i == 0) { /* tail beyond R (Marsaglia's exponential method) */
-        double a, b;
-        do {
-            a = -log1p(-(double)(xoshiro_next(st) >> 11) * 0x1.0p-53) / ZIG_R;
-            b = -log1p(-(double)(xoshiro_next(st) >> 11) * 0x1.0p-53);
-        } while (2.0 * b < a * a);
-        *out = ZIG_R + a;
-        return 1;
-    }
-    double y = zf[i] + (double)(xoshiro_next(st) >> 11) * 0x1.0p-53 * (zf[i + 1] - zf[i]);
-    if (y < exp(-0.5 * x * x)) {
-        *out = x;
-        return 1;
-    }
-    return 0;
-}
-
-/* Flip the sign of r by bit 56 of w without a branch (a coin flip the
- * predictor cannot learn). */
-static inline double zig_sign(double r, uint64_t w)
-{
-    union { double d; uint64_t u; } c = {r};
-    c.u ^= (w << 7) & 0x8000000000000000ULL;
-    return c.d;
 }
 
 /* One standard normal deviate (general entry; state in memory). */
@@ -124,8 +81,8 @@ static inline double zig_draw(xoshiro_state *st)
         uint64_t w = xoshiro_next(st);
         int i = (int)(w >> 57);                                            /* top 7 bits: layer */
         double u = (double)(int64_t)(w & 0x1fffffffffffffULL) * 0x1.0p-53; /* low 53 bits */
-        double x = u * zx[i], r;
-        if (x < zx[i + 1]) return zig_sign(x, w);
+        double x = u * ev_zig_x[i], r;
+        if (x < ev_zig_x[i + 1]) return zig_sign(x, w);
         if (zig_slow(st, i, x, &r)) return zig_sign(r, w);
     }
 }
@@ -154,8 +111,8 @@ static void zig_ou_fill(xoshiro_state *st, int n, double *restrict x, double f, 
             s2 ^= t;
             s3 = rotl64(s3, 45);
             int i = (int)(w >> 57);
-            double x = (double)(int64_t)(w & 0x1fffffffffffffULL) * 0x1.0p-53 * zx[i];
-            if (x < zx[i + 1]) {
+            double x = (double)(int64_t)(w & 0x1fffffffffffffULL) * 0x1.0p-53 * ev_zig_x[i];
+            if (x < ev_zig_x[i + 1]) {
                 r = x;
                 break;
             }
@@ -171,13 +128,22 @@ static void zig_ou_fill(xoshiro_state *st, int n, double *restrict x, double f, 
 
 double ev_ou_gaussian_xoshiro(gsl_rng *r)
 {
-    if (!zig_ready) zig_init();
+    ev_zig_init();
     return zig_draw(gsl_rng_state(r));
+}
+
+/* Scratch of the multi-stream kind; 1 if out of memory. */
+static int alloc_pending(ev_ou *ou)
+{
+    if (ou->kind != EV_OU_RNG_XOSHIRO_X8) return 0;
+    ou->pend_k = malloc(((size_t)ou->n + 8) * sizeof *ou->pend_k); /* + 8: whole-register stores */
+    ou->pend_w = malloc(((size_t)ou->n + 8) * sizeof *ou->pend_w);
+    return !ou->pend_k || !ou->pend_w;
 }
 
 ev_ou *ev_ou_alloc(int n, double tau, unsigned long seed)
 {
-    return ev_ou_alloc_kind(n, tau, seed, EV_OU_RNG_XOSHIRO);
+    return ev_ou_alloc_kind(n, tau, seed, EV_OU_RNG_XOSHIRO_X8);
 }
 
 ev_ou *ev_ou_alloc_kind(int n, double tau, unsigned long seed, int kind)
@@ -192,15 +158,16 @@ ev_ou *ev_ou_alloc_kind(int n, double tau, unsigned long seed, int kind)
     ou->tau = tau;
     ou->dt_cached = -1.0;
     ou->x = calloc((size_t)n + 1, sizeof *ou->x);
-    if (kind != EV_OU_RNG_XOSHIRO && kind != EV_OU_RNG_GSL_TAUS2) {
+    if (!kind_type(kind)) {
         ev_ou_free(ou);
         ev_error_set(EV_EINVAL, "unknown random generator kind %d", kind);
         return NULL;
     }
     ou->kind = kind;
-    if (!zig_ready) zig_init();
-    ou->rng = gsl_rng_alloc(kind == EV_OU_RNG_XOSHIRO ? ev_ou_rng_xoshiro256ss : gsl_rng_taus2);
-    if (!ou->x || !ou->rng) goto fail;
+    ou->simd = 1;
+    ev_zig_init();
+    ou->rng = gsl_rng_alloc(kind_type(kind));
+    if (!ou->x || !ou->rng || alloc_pending(ou)) goto fail;
     gsl_rng_set(ou->rng, seed);
     return ou;
 fail:
@@ -213,6 +180,8 @@ void ev_ou_free(ev_ou *ou)
 {
     if (!ou) return;
     free(ou->x);
+    free(ou->pend_k);
+    free(ou->pend_w);
     if (ou->rng) gsl_rng_free(ou->rng);
     free(ou);
 }
@@ -224,9 +193,11 @@ ev_ou *ev_ou_copy(const ev_ou *ou)
     *c = *ou;
     c->x = NULL;
     c->rng = NULL;
+    c->pend_k = NULL;
+    c->pend_w = NULL;
     c->x = malloc(((size_t)ou->n + 1) * sizeof *c->x);
     c->rng = gsl_rng_clone(ou->rng);
-    if (!c->x || !c->rng) goto fail;
+    if (!c->x || !c->rng || alloc_pending(c)) goto fail;
     memcpy(c->x, ou->x, (size_t)ou->n * sizeof *c->x);
     return c;
 fail:
@@ -249,7 +220,9 @@ void ev_ou_step(ev_ou *ou, double dt, double sigma)
     if (sigma > 0.0) {
         const double s = sigma * ou->amp;
         gsl_rng *r = ou->rng;
-        if (ou->kind == EV_OU_RNG_XOSHIRO) {
+        if (ou->kind == EV_OU_RNG_XOSHIRO_X8) {
+            ev_ou_x8_fill(gsl_rng_state(r), ou->n, x, f, s, ou->simd, ou->pend_k, ou->pend_w);
+        } else if (ou->kind == EV_OU_RNG_XOSHIRO) {
             zig_ou_fill(gsl_rng_state(r), ou->n, x, f, s);
         } else {
             for (int i = 0; i < ou->n; i++) x[i] = f * x[i] + gsl_ran_gaussian_ziggurat(r, s);
@@ -262,6 +235,7 @@ void ev_ou_step(ev_ou *ou, double dt, double sigma)
 double ev_ou_gaussian(ev_ou *ou, double sigma)
 {
     if (!(sigma > 0)) return 0.0;
+    if (ou->kind == EV_OU_RNG_XOSHIRO_X8) return sigma * ev_ou_x8_draw(gsl_rng_state(ou->rng));
     if (ou->kind == EV_OU_RNG_XOSHIRO) return sigma * zig_draw(gsl_rng_state(ou->rng));
     return gsl_ran_gaussian_ziggurat(ou->rng, sigma);
 }

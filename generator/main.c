@@ -46,7 +46,8 @@ static const char usage_text[] =
     "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
     "Run control:\n"
     "  --seed S             seed of the random generator (1)\n"
-    "  --rng KIND           xoshiro256ss (own ziggurat, fast; default) | gsl-taus2\n"
+    "  --rng KIND           xoshiro256ss-x8 (8 interleaved streams, SIMD; default) |\n"
+    "                       xoshiro256ss (one stream; the default of 0.1.0, data/) | gsl-taus2\n"
     "                       (gsl_ran_gaussian_ziggurat, the GSL reference)\n"
     "  --history-interval T sample /history every T time units (1)\n"
     "  --checkpoint FILE    write the full state to FILE every --checkpoint-interval\n"
@@ -202,7 +203,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         else if (!strcmp(a, "--resume")) c->resume = val;
         else if (!strcmp(a, "--rng")) {
             c->par.rng = ev_ou_rng_parse(val);
-            if (c->par.rng < 0) bad("--rng must be xoshiro256ss or gsl-taus2, got '%s'", val);
+            if (c->par.rng < 0) bad("--rng must be xoshiro256ss-x8, xoshiro256ss or gsl-taus2, got '%s'", val);
         }
     }
 }

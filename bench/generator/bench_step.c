@@ -19,7 +19,7 @@ static double cpu_time(void)
 int main(int argc, char **argv)
 {
     if (argc < 5) {
-        fprintf(stderr, "usage: %s NX NY WARMUP TIMED [zero|keep|redraw|negate [xoshiro256ss|gsl-taus2]]\n", argv[0]);
+        fprintf(stderr, "usage: %s NX NY WARMUP TIMED [zero|keep|redraw|negate [xoshiro256ss-x8|xoshiro256ss|gsl-taus2]]\n", argv[0]);
         return 2;
     }
     int nx = atoi(argv[1]), ny = atoi(argv[2]);

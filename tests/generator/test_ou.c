@@ -16,21 +16,38 @@ static int cmp_d(const void *a, const void *b)
 }
 
 /* Kolmogorov-Smirnov distance of m draws from N(0,1), and the fraction
- * beyond |x| > 3.442619855899 (the ziggurat's tail start), 2 (1 - Phi(R)). */
-static void check_normal(int kind)
+ * beyond |x| > 3.442619855899 (the ziggurat's tail start), 2 (1 - Phi(R)).
+ * bulk = 0: single draws (ev_ou_gaussian); 1: the tensions of one OU step of
+ * length 1000 tau from zero (decay e^-1000 = 0, amplitude 1: x = the draws,
+ * over every stream of a multi-stream kind; m is not a multiple of 8). */
+static void check_normal(int kind, int bulk)
 {
-    const int m = 1000000;
-    ev_ou *ou = ev_ou_alloc_kind(1, 1.0, 99, kind);
+    const int m = 1000003;
+    ev_ou *ou = ev_ou_alloc_kind(bulk ? m : 1, 1.0, 99, kind);
     double *x = malloc(m * sizeof *x);
+    if (bulk) {
+        ev_ou_step(ou, 1000.0, 1.0);
+        memcpy(x, ou->x, m * sizeof *x);
+    }
     double s1 = 0, s2 = 0, s4 = 0;
     int tail = 0;
     for (int i = 0; i < m; i++) {
-        x[i] = ev_ou_gaussian(ou, 1.0);
+        if (!bulk) x[i] = ev_ou_gaussian(ou, 1.0);
         s1 += x[i];
         s2 += x[i] * x[i];
         s4 += x[i] * x[i] * x[i] * x[i];
         tail += fabs(x[i]) > 3.442619855899;
     }
+    /* neighbouring edges (different streams of the x8 kind) and edges 8 apart
+     * (consecutive words of one stream) uncorrelated: s.e. 1/sqrt(m) */
+    double c1 = 0, c8 = 0;
+    for (int i = 0; i + 8 < m; i++) {
+        c1 += x[i] * x[i + 1];
+        c8 += x[i] * x[i + 8];
+    }
+    c1 /= m - 8;
+    c8 /= m - 8;
+    CHECK(fabs(c1) < 5 / sqrt(m) && fabs(c8) < 5 / sqrt(m), "%s: lag-1 / lag-8 correlation %g / %g", ev_ou_rng_kind_name(kind), c1, c8);
     qsort(x, m, sizeof *x, cmp_d);
     double D = 0;
     for (int i = 0; i < m; i++) {
@@ -39,8 +56,8 @@ static void check_normal(int kind)
     }
     double ptail = erfc(3.442619855899 / sqrt(2.0)), etail = tail / (double)m;
     const char *name = ev_ou_rng_kind_name(kind);
-    fprintf(stderr, "%s: mean %.2e, var %.5f, kurtosis %.4f, KS D = %.2e (1%% critical %.2e), tail %.3e vs %.3e\n",
-            name, s1 / m, s2 / m, s4 / m, D, 1.63 / sqrt(m), etail, ptail);
+    fprintf(stderr, "%s (%s): mean %.2e, var %.5f, kurtosis %.4f, KS D = %.2e (1%% critical %.2e), tail %.3e vs %.3e\n",
+            name, bulk ? "one step" : "single draws", s1 / m, s2 / m, s4 / m, D, 1.63 / sqrt(m), etail, ptail);
     CHECK(fabs(s1 / m) < 5 / sqrt(m), "%s mean %g", name, s1 / m);
     CHECK(fabs(s2 / m - 1) < 5 * sqrt(2.0 / m), "%s variance %g", name, s2 / m);
     CHECK(fabs(s4 / m - 3) < 5 * sqrt(96.0 / m), "%s fourth moment %g", name, s4 / m);
@@ -50,11 +67,44 @@ static void check_normal(int kind)
     ev_ou_free(ou);
 }
 
+/* The SIMD fill of the multi-stream kind gives the bits of its scalar
+ * reference, step after step (n = 3077: a tail beyond the last 8 lanes),
+ * and its streams differ from one another. */
+static void check_simd_equals_scalar(void)
+{
+    const int n = 3077;
+    ev_ou *a = ev_ou_alloc_kind(n, 1.0, 7, EV_OU_RNG_XOSHIRO_X8), *b = ev_ou_alloc_kind(n, 1.0, 7, EV_OU_RNG_XOSHIRO_X8);
+    b->simd = 0;
+    int same = 1;
+    for (int s = 0; s < 2000 && same; s++) {
+        ev_ou_step(a, 1e-3, 0.5);
+        ev_ou_step(b, 1e-3, 0.5);
+        same = memcmp(a->x, b->x, n * sizeof *a->x) == 0;
+        if (s % 500 == 0) { /* a T1's single draw in between */
+            double ga = ev_ou_gaussian(a, 0.5), gb = ev_ou_gaussian(b, 0.5);
+            same = same && ga == gb;
+        }
+    }
+    CHECK(same, "xoshiro256ss-x8: SIMD and scalar fills differ");
+    size_t size;
+    ev_ou_rng_state(a, &size);
+    CHECK(size == 8 * 4 * sizeof(uint64_t), "x8 state has %zu bytes", size);
+    int distinct = 1;
+    for (int l = 1; l < 8; l++) distinct = distinct && a->x[l] != a->x[0];
+    CHECK(distinct, "x8 lanes repeat one another");
+    ev_ou_free(a);
+    ev_ou_free(b);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
-    check_normal(EV_OU_RNG_XOSHIRO);
-    check_normal(EV_OU_RNG_GSL_TAUS2);
+    int kinds[] = {EV_OU_RNG_XOSHIRO_X8, EV_OU_RNG_XOSHIRO, EV_OU_RNG_GSL_TAUS2};
+    for (int k = 0; k < 3; k++) {
+        check_normal(kinds[k], 0);
+        check_normal(kinds[k], 1);
+    }
+    check_simd_equals_scalar();
     const int n = 40000;
     const double sigma = 0.5, tau = 1.0, s2 = sigma * sigma;
     double dts[] = {1e-3, 0.05, 0.5};

@@ -1,0 +1,213 @@
+/* ev_ou, generator kind "xoshiro256ss-x8": eight interleaved xoshiro256**
+ * streams, so that eight Gaussians are drawn side by side in one AVX-512
+ * register.
+ *
+ * Definition (the scalar code below is the reference; the AVX-512 loop
+ * performs the same integer and IEEE operations lane by lane and gives the
+ * same bits):
+ *   - state: eight xoshiro256** states, lane l = 0..7, stored component-major
+ *     (s[j][l], j = 0..3), seeded by one splitmix64 sequence from the seed:
+ *     word 4 l + j goes to s[j][l] (lane 0 is seeded as the xoshiro256ss kind);
+ *   - a draw's first word w gives the layer i = w >> 57 (top 7 bits), the
+ *     abscissa x = u zx[i] with u = (w mod 2^52) 2^-52 (the low 52 bits: a
+ *     double in [1, 2) minus 1, which is what the SIMD code builds), and the
+ *     sign, bit 56; x < zx[i+1] accepts (the fast test, ~98.8 % of draws);
+ *   - one OU step over n edges has two passes. Pass 1: edge k takes one word
+ *     from lane k mod 8, in edge order; accepted draws update their edge at
+ *     once. Pass 2: the edges whose first word missed the fast test are
+ *     completed in edge order from further words of their own lane: the
+ *     wedge or tail test of zig_impl.h, and on rejection whole new draws
+ *     until one is accepted (sign from the accepted draw's word). Deferring
+ *     the rare misses keeps the SIMD loop free of scalar work; every draw
+ *     still uses fresh words, so each is an exact N(0,1) deviate;
+ *   - single draws (ev_ou_gaussian: a T1's new tension, stationary fills) and
+ *     gsl_rng_get / gsl_rng_uniform use lane 0, completed at once.
+ * The eight streams are eight points of one generator's 2^256 period picked
+ * by splitmix64 (as recommended for seeding xoshiro); they are not
+ * guaranteed disjoint, but an overlap within 2^64 draws has probability
+ * below 2^-180. */
+#include "ev_cpu.h"
+#include "ev_ou.h"
+#include "zig_impl.h"
+
+#include <string.h>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define X8_AVX512 1
+#include <immintrin.h>
+#else
+#define X8_AVX512 0
+#endif
+
+#define LANES 8
+
+typedef struct x8_state {
+    uint64_t s[4][LANES]; /* component j of lane l */
+} x8_state;
+
+static void lanes_get(const x8_state *st, xoshiro_state one[LANES])
+{
+    for (int l = 0; l < LANES; l++)
+        for (int j = 0; j < 4; j++) one[l].s[j] = st->s[j][l];
+}
+
+static void lanes_put(x8_state *st, const xoshiro_state one[LANES])
+{
+    for (int l = 0; l < LANES; l++)
+        for (int j = 0; j < 4; j++) st->s[j][l] = one[l].s[j];
+}
+
+static inline double u52(uint64_t w) { return (double)(w & 0xfffffffffffffULL) * 0x1.0p-52; }
+
+/* Abscissa of first word w (layer w >> 57). */
+static inline double abscissa(uint64_t w) { return u52(w) * ev_zig_x[w >> 57]; }
+
+static inline int fast_accepts(uint64_t w) { return abscissa(w) < ev_zig_x[(w >> 57) + 1]; }
+
+/* The rest of a draw whose first word w missed the fast test: wedge/tail
+ * test, then whole new draws until one is accepted. The signed deviate. */
+static double finish_draw(xoshiro_state *st, uint64_t w)
+{
+    for (;;) {
+        double r;
+        if (zig_slow(st, (int)(w >> 57), abscissa(w), &r)) return zig_sign(r, w);
+        w = xoshiro_next(st);
+        if (fast_accepts(w)) return zig_sign(abscissa(w), w);
+    }
+}
+
+/* Pass 1 for edges [k0, n) in scalar code: accepted draws applied, misses
+ * appended to (pk, pw) from index np; returns the new count. */
+static int pass1_scalar(xoshiro_state lane[LANES], int k0, int n, double *x, double f, double s, int *pk, uint64_t *pw,
+                        int np)
+{
+    for (int k = k0; k < n; k++) {
+        uint64_t w = xoshiro_next(&lane[k % LANES]);
+        if (fast_accepts(w)) {
+            x[k] = f * x[k] + s * zig_sign(abscissa(w), w);
+        } else {
+            pk[np] = k;
+            pw[np++] = w;
+        }
+    }
+    return np;
+}
+
+#if X8_AVX512
+#define AVX512 __attribute__((target("avx512f,avx512dq")))
+
+/* t[i] for the eight 7-bit indices in i, t = 128 doubles (64-byte aligned):
+ * permutes within 16-entry register pairs, then blends on bits 4, 5, 6 (no
+ * gather: gathers are several times slower here). */
+AVX512 static inline __m512d lookup128(const double *t, __m512i i)
+{
+    __m512d r[8];
+    for (int m = 0; m < 8; m++) r[m] = _mm512_permutex2var_pd(_mm512_load_pd(t + 16 * m), i, _mm512_load_pd(t + 16 * m + 8));
+    __mmask8 b4 = _mm512_test_epi64_mask(i, _mm512_set1_epi64(16)), b5 = _mm512_test_epi64_mask(i, _mm512_set1_epi64(32)),
+             b6 = _mm512_test_epi64_mask(i, _mm512_set1_epi64(64));
+    for (int m = 0; m < 4; m++) r[m] = _mm512_mask_blend_pd(b4, r[2 * m], r[2 * m + 1]);
+    for (int m = 0; m < 2; m++) r[m] = _mm512_mask_blend_pd(b5, r[2 * m], r[2 * m + 1]);
+    return _mm512_mask_blend_pd(b6, r[0], r[1]);
+}
+
+/* Pass 1 for edges [0, n rounded down to 8), all eight lanes at once. */
+AVX512 static int pass1_avx512(x8_state *st, int n, double *x, double f, double s, int *pk, uint64_t *pw, int *np_out)
+{
+    static _Alignas(64) double tab_x[128], tab_x1[128]; /* zx[i], zx[i + 1] */
+    if (tab_x[1] == 0.0)
+        for (int i = 0; i < 128; i++) tab_x[i] = ev_zig_x[i], tab_x1[i] = ev_zig_x[i + 1];
+    __m512i s0 = _mm512_loadu_si512(st->s[0]), s1 = _mm512_loadu_si512(st->s[1]);
+    __m512i s2 = _mm512_loadu_si512(st->s[2]), s3 = _mm512_loadu_si512(st->s[3]);
+    const __m512i mant = _mm512_set1_epi64(0xfffffffffffffLL), one = _mm512_set1_epi64(0x3ff0000000000000LL);
+    const __m512i sbit = _mm512_set1_epi64(INT64_MIN);
+    const __m512d F = _mm512_set1_pd(f), Sg = _mm512_set1_pd(s), ONE = _mm512_set1_pd(1.0);
+    const __m512i lane_id = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+    int k = 0, np = 0;
+    for (; k + LANES <= n; k += LANES) {
+        __m512i a = _mm512_add_epi64(_mm512_slli_epi64(s1, 2), s1); /* s1 * 5 */
+        a = _mm512_rol_epi64(a, 7);
+        __m512i w = _mm512_add_epi64(_mm512_slli_epi64(a, 3), a); /* * 9 */
+        __m512i t = _mm512_slli_epi64(s1, 17);
+        s2 = _mm512_xor_si512(s2, s0);
+        s3 = _mm512_xor_si512(s3, s1);
+        s1 = _mm512_xor_si512(s1, s2);
+        s0 = _mm512_xor_si512(s0, s3);
+        s2 = _mm512_xor_si512(s2, t);
+        s3 = _mm512_rol_epi64(s3, 45);
+        __m512i i = _mm512_srli_epi64(w, 57);
+        __m512d u = _mm512_sub_pd(_mm512_castsi512_pd(_mm512_or_si512(_mm512_and_si512(w, mant), one)), ONE);
+        __m512d xa = _mm512_mul_pd(u, lookup128(tab_x, i));
+        __m512d g = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(xa), _mm512_and_si512(_mm512_slli_epi64(w, 7), sbit)));
+        __mmask8 ok = _mm512_cmp_pd_mask(xa, lookup128(tab_x1, i), _CMP_LT_OQ);
+        __m512d y = _mm512_add_pd(_mm512_mul_pd(F, _mm512_loadu_pd(x + k)), _mm512_mul_pd(Sg, g));
+        _mm512_mask_storeu_pd(x + k, ok, y);
+        /* the missed lanes' words and edges, packed to the front of a register
+         * and stored whole (no branch; pk, pw have 8 spare entries) */
+        __mmask8 miss = (__mmask8)~ok;
+        _mm512_storeu_si512(pw + np, _mm512_maskz_compress_epi64(miss, w));
+        _mm256_storeu_si256((__m256i *)(pk + np), _mm256_add_epi32(_mm256_set1_epi32(k), _mm512_cvtepi64_epi32(_mm512_maskz_compress_epi64(miss, lane_id))));
+        np += __builtin_popcount(miss);
+    }
+    _mm512_storeu_si512(st->s[0], s0), _mm512_storeu_si512(st->s[1], s1);
+    _mm512_storeu_si512(st->s[2], s2), _mm512_storeu_si512(st->s[3], s3);
+    *np_out = np;
+    return k;
+}
+#undef AVX512
+#endif
+
+void ev_ou_x8_fill(void *state, int n, double *x, double f, double s, int simd, int *pk, uint64_t *pw)
+{
+    x8_state *st = state;
+    int k = 0, np = 0;
+#if X8_AVX512
+    if (simd && ev_cpu_avx512()) k = pass1_avx512(st, n, x, f, s, pk, pw, &np);
+#else
+    (void)simd;
+#endif
+    xoshiro_state lane[LANES];
+    lanes_get(st, lane);
+    np = pass1_scalar(lane, k, n, x, f, s, pk, pw, np);
+    for (int m = 0; m < np; m++) { /* pass 2 */
+        int e = pk[m];
+        x[e] = f * x[e] + s * finish_draw(&lane[e % LANES], pw[m]);
+    }
+    lanes_put(st, lane);
+}
+
+double ev_ou_x8_draw(void *state)
+{
+    xoshiro_state lane[LANES];
+    lanes_get(state, lane);
+    uint64_t w = xoshiro_next(&lane[0]);
+    double g = fast_accepts(w) ? zig_sign(abscissa(w), w) : finish_draw(&lane[0], w);
+    lanes_put(state, lane);
+    return g;
+}
+
+/* ---- as a gsl_rng_type ---- */
+
+static void x8_set(void *vstate, unsigned long seed)
+{
+    x8_state *st = vstate;
+    uint64_t z = (uint64_t)seed;
+    for (int l = 0; l < LANES; l++)
+        for (int j = 0; j < 4; j++) st->s[j][l] = splitmix64_next(&z);
+}
+
+static uint64_t x8_word(void *vstate)
+{
+    x8_state *st = vstate;
+    xoshiro_state one;
+    for (int j = 0; j < 4; j++) one.s[j] = st->s[j][0];
+    uint64_t w = xoshiro_next(&one);
+    for (int j = 0; j < 4; j++) st->s[j][0] = one.s[j];
+    return w;
+}
+
+static unsigned long x8_get(void *vstate) { return (unsigned long)(x8_word(vstate) >> 32); }
+
+static double x8_get_double(void *vstate) { return (double)(x8_word(vstate) >> 11) * 0x1.0p-53; }
+
+static const gsl_rng_type x8_type = {"xoshiro256ss-x8", 0xffffffffUL, 0, sizeof(x8_state), x8_set, x8_get, x8_get_double};
+const gsl_rng_type *ev_ou_rng_xoshiro256ss_x8 = &x8_type;
