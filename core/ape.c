@@ -285,18 +285,28 @@ static int contrib_sse2(const ev_tissue *t, const grad_const *k, const double *t
     return e;
 }
 
-static inline __m128d vertex2(const ev_ape_work *w, int v)
+/* Sum of contributions in [k0, k1) of the incidence list vh (three-fold
+ * vertices, nearly all of them, without a loop; same order and bits). */
+static inline __m128d vertex2(const double *restrict contrib, const int *restrict vh, int k0, int k1)
 {
     __m128d g = _mm_setzero_pd();
-    for (int k = w->vh_off[v]; k < w->vh_off[v + 1]; k++) g = _mm_add_pd(g, _mm_loadu_pd(w->contrib + w->vh[k]));
+    if (k1 - k0 == 3) {
+        g = _mm_add_pd(g, _mm_loadu_pd(contrib + vh[k0]));
+        g = _mm_add_pd(g, _mm_loadu_pd(contrib + vh[k0 + 1]));
+        return _mm_add_pd(g, _mm_loadu_pd(contrib + vh[k0 + 2]));
+    }
+    for (int k = k0; k < k1; k++) g = _mm_add_pd(g, _mm_loadu_pd(contrib + vh[k]));
     return g;
 }
 
-static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *p, double dt)
+static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *restrict p, double dt)
 {
     const __m128d L = _mm_loadu_pd(t->box), DT = _mm_set1_pd(dt), zero = _mm_setzero_pd();
-    for (int v = 0; v < t->nv; v++) {
-        __m128d x = _mm_sub_pd(_mm_loadu_pd(p + 2 * v), _mm_mul_pd(DT, vertex2(w, v)));
+    const double *restrict contrib = w->contrib;
+    const int *restrict vh = w->vh, *restrict off = w->vh_off;
+    const int nv = t->nv;
+    for (int v = 0; v < nv; v++) {
+        __m128d x = _mm_sub_pd(_mm_loadu_pd(p + 2 * v), _mm_mul_pd(DT, vertex2(contrib, vh, off[v], off[v + 1])));
         /* x < 0: x - (-L); x >= L: x - L; else x - 0 */
         __m128d o = _mm_or_pd(_mm_and_pd(_mm_cmpge_pd(x, L), L), _mm_and_pd(_mm_cmplt_pd(x, zero), _mm_sub_pd(zero, L)));
         _mm_storeu_pd(p + 2 * v, _mm_sub_pd(x, o));

@@ -11,6 +11,8 @@ int ev_cpu_avx2(void)
     if (flag < 0) {
         __builtin_cpu_init();
         flag = __builtin_cpu_supports("avx2") ? 1 : 0;
+        const char *e = getenv("EPIVAE_NO_AVX2");
+        if (e && *e && strcmp(e, "0") != 0) flag = 0;
     }
     return flag;
 #else
@@ -24,7 +26,7 @@ int ev_cpu_avx512(void)
     static int flag = -1;
     if (flag < 0) {
         __builtin_cpu_init();
-        flag = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") ? 1 : 0;
+        flag = ev_cpu_avx2() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") ? 1 : 0;
         const char *e = getenv("EPIVAE_NO_AVX512");
         if (e && *e && strcmp(e, "0") != 0) flag = 0;
     }

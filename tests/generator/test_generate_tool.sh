@@ -48,6 +48,15 @@ done
 # determinism: the same command twice gives the same bytes
 "$GEN" $SMALL -o a.h5 && mv a.h5 a1.h5 && "$GEN" $SMALL -o a.h5 && cmp -s a.h5 a1.h5 && ok "same command, same bytes" \
     || bad "same command, different bytes"
+# every kernel path (AVX-512 / AVX2 / SSE2 and scalar, where the processor has
+# them) gives the same datasets, for each generator kind
+for r in xoshiro256ss-x8 xoshiro256ss; do
+    "$GEN" $SMALL --rng $r -o k0.h5
+    for v in EPIVAE_NO_AVX512 EPIVAE_NO_AVX2; do
+        env $v=1 "$GEN" $SMALL --rng $r -o k1.h5
+        $PY "$H5CMP" k0.h5 k1.h5 --ignore-attr command >/dev/null && ok "$r: $v=1 gives the same datasets" || bad "$r: $v=1 changes the result"
+    done
+done
 "$GEN" $SMALL --seed 4 -o b.h5
 $PY "$H5CMP" a.h5 b.h5 2>/dev/null && bad "seed 3 and 4 agree" || ok "seeds differ"
 # pipe = file, dataset by dataset (the command attribute differs by "-o -")
