@@ -57,7 +57,9 @@ static const gsl_rng_type *kind_type(int kind)
 
 /* ---- ziggurat tables ---- */
 
-double ev_zig_x[ZIG_N + 1], ev_zig_f[ZIG_N + 1];
+_Alignas(64) double ev_zig_x[ZIG_N + 1];
+_Alignas(64) double ev_zig_x1[ZIG_N];
+double ev_zig_f[ZIG_N + 1];
 static int zig_ready;
 
 void ev_zig_init(void)
@@ -71,6 +73,7 @@ void ev_zig_init(void)
     }
     ev_zig_x[ZIG_N] = 0.0;
     for (int i = 0; i <= ZIG_N; i++) ev_zig_f[i] = exp(-0.5 * ev_zig_x[i] * ev_zig_x[i]);
+    for (int i = 0; i < ZIG_N; i++) ev_zig_x1[i] = ev_zig_x[i + 1];
     zig_ready = 1;
 }
 

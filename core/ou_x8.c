@@ -113,9 +113,6 @@ AVX512 static inline __m512d lookup128(const double *t, __m512i i)
 /* Pass 1 for edges [0, n rounded down to 8), all eight lanes at once. */
 AVX512 static int pass1_avx512(x8_state *st, int n, double *x, double f, double s, int *pk, uint64_t *pw, int *np_out)
 {
-    static _Alignas(64) double tab_x[128], tab_x1[128]; /* zx[i], zx[i + 1] */
-    if (tab_x[1] == 0.0)
-        for (int i = 0; i < 128; i++) tab_x[i] = ev_zig_x[i], tab_x1[i] = ev_zig_x[i + 1];
     __m512i s0 = _mm512_loadu_si512(st->s[0]), s1 = _mm512_loadu_si512(st->s[1]);
     __m512i s2 = _mm512_loadu_si512(st->s[2]), s3 = _mm512_loadu_si512(st->s[3]);
     const __m512i mant = _mm512_set1_epi64(0xfffffffffffffLL), one = _mm512_set1_epi64(0x3ff0000000000000LL);
@@ -136,9 +133,9 @@ AVX512 static int pass1_avx512(x8_state *st, int n, double *x, double f, double 
         s3 = _mm512_rol_epi64(s3, 45);
         __m512i i = _mm512_srli_epi64(w, 57);
         __m512d u = _mm512_sub_pd(_mm512_castsi512_pd(_mm512_or_si512(_mm512_and_si512(w, mant), one)), ONE);
-        __m512d xa = _mm512_mul_pd(u, lookup128(tab_x, i));
+        __m512d xa = _mm512_mul_pd(u, lookup128(ev_zig_x, i));
         __m512d g = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(xa), _mm512_and_si512(_mm512_slli_epi64(w, 7), sbit)));
-        __mmask8 ok = _mm512_cmp_pd_mask(xa, lookup128(tab_x1, i), _CMP_LT_OQ);
+        __mmask8 ok = _mm512_cmp_pd_mask(xa, lookup128(ev_zig_x1, i), _CMP_LT_OQ);
         __m512d y = _mm512_add_pd(_mm512_mul_pd(F, _mm512_loadu_pd(x + k)), _mm512_mul_pd(Sg, g));
         _mm512_mask_storeu_pd(x + k, ok, y);
         /* the missed lanes' words and edges, packed to the front of a register

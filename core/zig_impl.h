@@ -47,8 +47,13 @@ static inline uint64_t splitmix64_next(uint64_t *z)
 #define ZIG_N 128
 static const double ZIG_R = 3.442619855899, ZIG_V = 9.91256303526217e-3;
 
-/* Layer tables, built by ev_zig_init (idempotent; call before drawing). */
-extern double ev_zig_x[ZIG_N + 1], ev_zig_f[ZIG_N + 1];
+/* Layer tables, built by ev_zig_init (idempotent; call before drawing, e.g.
+ * in ev_ou_alloc_kind): ev_zig_x[i] and ev_zig_f[i] = f(ev_zig_x[i]), and
+ * ev_zig_x1[i] = ev_zig_x[i + 1] for i < ZIG_N (64-byte aligned, for the
+ * SIMD table lookups). */
+extern _Alignas(64) double ev_zig_x[ZIG_N + 1];
+extern _Alignas(64) double ev_zig_x1[ZIG_N];
+extern double ev_zig_f[ZIG_N + 1];
 void ev_zig_init(void);
 
 /* The rare part of a draw: wedge test or tail for layer i at abscissa x
