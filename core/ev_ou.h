@@ -32,6 +32,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+enum ev_ou_simd { EV_OU_SIMD_NONE = 0, EV_OU_SIMD_AVX2 = 1, EV_OU_SIMD_AVX512 = 2 };
 enum ev_ou_rng_kind { EV_OU_RNG_XOSHIRO = 0, EV_OU_RNG_GSL_TAUS2 = 1, EV_OU_RNG_XOSHIRO_X8 = 2 };
 
 /* xoshiro256** as a GSL generator type: 32-bit output of gsl_rng_get (the
@@ -56,7 +57,8 @@ typedef struct ev_ou {
     double *x;      /* [n] tensions dgamma_j [energy / length] */
     double tau;     /* correlation time [time] */
     gsl_rng *rng;   /* owned */
-    int simd;       /* 1 (default): SIMD kernels where the processor has them; 0: scalar reference (same bits) */
+    int simd;       /* highest kernel used where the processor has it (same bits at every level):
+                       EV_OU_SIMD_AVX512 (default), EV_OU_SIMD_AVX2, EV_OU_SIMD_NONE (scalar reference) */
     int *pend_k;    /* xoshiro256ss-x8 only: [n + 8] scratch (edges whose draw is completed in pass 2) */
     uint64_t *pend_w; /* ... and [n] their first words (both with 8 spare entries) */
     double dt_cached, decay, amp; /* e^(-dt/tau), sqrt(1 - e^(-2dt/tau)) for dt_cached */

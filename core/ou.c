@@ -167,7 +167,7 @@ ev_ou *ev_ou_alloc_kind(int n, double tau, unsigned long seed, int kind)
         return NULL;
     }
     ou->kind = kind;
-    ou->simd = 1;
+    ou->simd = EV_OU_SIMD_AVX512;
     ev_zig_init();
     ou->rng = gsl_rng_alloc(kind_type(kind));
     if (!ou->x || !ou->rng || alloc_pending(ou)) goto fail;

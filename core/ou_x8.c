@@ -2,9 +2,9 @@
  * streams, so that eight Gaussians are drawn side by side in one AVX-512
  * register.
  *
- * Definition (the scalar code below is the reference; the AVX-512 loop
- * performs the same integer and IEEE operations lane by lane and gives the
- * same bits):
+ * Definition (the scalar code below is the reference; the AVX-512 and AVX2
+ * loops perform the same integer and IEEE operations lane by lane and give
+ * the same bits):
  *   - state: eight xoshiro256** states, lane l = 0..7, stored component-major
  *     (s[j][l], j = 0..3), seeded by one splitmix64 sequence from the seed:
  *     word 4 l + j goes to s[j][l] (lane 0 is seeded as the xoshiro256ss kind);
@@ -33,10 +33,10 @@
 #include <string.h>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define X8_AVX512 1
+#define X8_SIMD 1
 #include <immintrin.h>
 #else
-#define X8_AVX512 0
+#define X8_SIMD 0
 #endif
 
 #define LANES 8
@@ -93,7 +93,82 @@ static int pass1_scalar(xoshiro_state lane[LANES], int k0, int n, double *x, dou
     return np;
 }
 
-#if X8_AVX512
+#if X8_SIMD
+
+/* ---- AVX2 (two registers of four lanes) ---- */
+#define AVX2 __attribute__((target("avx2")))
+
+AVX2 static inline __m256i rotl4(__m256i x, int k) { return _mm256_or_si256(_mm256_slli_epi64(x, k), _mm256_srli_epi64(x, 64 - k)); }
+
+/* One xoshiro256** step of four lanes; the output words. */
+AVX2 static inline __m256i next4(__m256i *s0, __m256i *s1, __m256i *s2, __m256i *s3)
+{
+    __m256i a = rotl4(_mm256_add_epi64(_mm256_slli_epi64(*s1, 2), *s1), 7); /* rotl(s1 * 5, 7) */
+    __m256i w = _mm256_add_epi64(_mm256_slli_epi64(a, 3), a);                 /* * 9 */
+    __m256i t = _mm256_slli_epi64(*s1, 17);
+    *s2 = _mm256_xor_si256(*s2, *s0);
+    *s3 = _mm256_xor_si256(*s3, *s1);
+    *s1 = _mm256_xor_si256(*s1, *s2);
+    *s0 = _mm256_xor_si256(*s0, *s3);
+    *s2 = _mm256_xor_si256(*s2, t);
+    *s3 = rotl4(*s3, 45);
+    return w;
+}
+
+/* Four lanes' fast test and update of x[k .. k+3]: accepted lanes stored,
+ * missed ones appended to (pk, pw); returns the new count. Table values by
+ * scalar loads (AVX2 gathers are slower here). */
+AVX2 static inline int draw4(__m256i w, double *x, int k, __m256d F, __m256d Sg, int *pk, uint64_t *pw, int np)
+{
+    const __m256i mant = _mm256_set1_epi64x(0xfffffffffffffLL), one = _mm256_set1_epi64x(0x3ff0000000000000LL);
+    const __m256i sbit = _mm256_set1_epi64x(INT64_MIN);
+    __m256i i = _mm256_srli_epi64(w, 57);
+    __m128i lo = _mm256_castsi256_si128(i), hi = _mm256_extracti128_si256(i, 1);
+    long long i0 = _mm_cvtsi128_si64(lo), i1 = _mm_extract_epi64(lo, 1), i2 = _mm_cvtsi128_si64(hi), i3 = _mm_extract_epi64(hi, 1);
+    __m256d zi = _mm256_setr_pd(ev_zig_x[i0], ev_zig_x[i1], ev_zig_x[i2], ev_zig_x[i3]);
+    __m256d zi1 = _mm256_setr_pd(ev_zig_x1[i0], ev_zig_x1[i1], ev_zig_x1[i2], ev_zig_x1[i3]);
+    __m256d u = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(_mm256_and_si256(w, mant), one)), _mm256_set1_pd(1.0));
+    __m256d xa = _mm256_mul_pd(u, zi);
+    __m256d g = _mm256_xor_pd(xa, _mm256_castsi256_pd(_mm256_and_si256(_mm256_slli_epi64(w, 7), sbit)));
+    __m256d okv = _mm256_cmp_pd(xa, zi1, _CMP_LT_OQ);
+    __m256d y = _mm256_add_pd(_mm256_mul_pd(F, _mm256_loadu_pd(x + k)), _mm256_mul_pd(Sg, g));
+    _mm256_maskstore_pd(x + k, _mm256_castpd_si256(okv), y);
+    int ok = _mm256_movemask_pd(okv);
+    if (__builtin_expect(ok != 0xf, 0)) {
+        uint64_t wv[4];
+        _mm256_storeu_si256((__m256i *)wv, w);
+        for (int l = 0; l < 4; l++)
+            if (!(ok & (1 << l))) {
+                pk[np] = k + l;
+                pw[np++] = wv[l];
+            }
+    }
+    return np;
+}
+
+/* Pass 1 for edges [0, n rounded down to 8): lanes 0-3 and 4-7 in two registers. */
+AVX2 static int pass1_avx2(x8_state *st, int n, double *x, double f, double s, int *pk, uint64_t *pw, int *np_out)
+{
+    __m256i a0 = _mm256_loadu_si256((const __m256i *)st->s[0]), b0 = _mm256_loadu_si256((const __m256i *)(st->s[0] + 4));
+    __m256i a1 = _mm256_loadu_si256((const __m256i *)st->s[1]), b1 = _mm256_loadu_si256((const __m256i *)(st->s[1] + 4));
+    __m256i a2 = _mm256_loadu_si256((const __m256i *)st->s[2]), b2 = _mm256_loadu_si256((const __m256i *)(st->s[2] + 4));
+    __m256i a3 = _mm256_loadu_si256((const __m256i *)st->s[3]), b3 = _mm256_loadu_si256((const __m256i *)(st->s[3] + 4));
+    const __m256d F = _mm256_set1_pd(f), Sg = _mm256_set1_pd(s);
+    int k = 0, np = 0;
+    for (; k + LANES <= n; k += LANES) {
+        __m256i wa = next4(&a0, &a1, &a2, &a3), wb = next4(&b0, &b1, &b2, &b3);
+        np = draw4(wa, x, k, F, Sg, pk, pw, np);
+        np = draw4(wb, x, k + 4, F, Sg, pk, pw, np);
+    }
+    _mm256_storeu_si256((__m256i *)st->s[0], a0), _mm256_storeu_si256((__m256i *)(st->s[0] + 4), b0);
+    _mm256_storeu_si256((__m256i *)st->s[1], a1), _mm256_storeu_si256((__m256i *)(st->s[1] + 4), b1);
+    _mm256_storeu_si256((__m256i *)st->s[2], a2), _mm256_storeu_si256((__m256i *)(st->s[2] + 4), b2);
+    _mm256_storeu_si256((__m256i *)st->s[3], a3), _mm256_storeu_si256((__m256i *)(st->s[3] + 4), b3);
+    *np_out = np;
+    return k;
+}
+#undef AVX2
+
 #define AVX512 __attribute__((target("avx512f,avx512dq")))
 
 /* t[i] for the eight 7-bit indices in i, t = 128 doubles (64-byte aligned):
@@ -157,8 +232,9 @@ void ev_ou_x8_fill(void *state, int n, double *x, double f, double s, int simd, 
 {
     x8_state *st = state;
     int k = 0, np = 0;
-#if X8_AVX512
-    if (simd && ev_cpu_avx512()) k = pass1_avx512(st, n, x, f, s, pk, pw, &np);
+#if X8_SIMD
+    if (simd >= EV_OU_SIMD_AVX512 && ev_cpu_avx512()) k = pass1_avx512(st, n, x, f, s, pk, pw, &np);
+    else if (simd >= EV_OU_SIMD_AVX2 && ev_cpu_avx2()) k = pass1_avx2(st, n, x, f, s, pk, pw, &np);
 #else
     (void)simd;
 #endif

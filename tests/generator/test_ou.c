@@ -67,14 +67,16 @@ static void check_normal(int kind, int bulk)
     ev_ou_free(ou);
 }
 
-/* The SIMD fill of the multi-stream kind gives the bits of its scalar
+/* Each SIMD fill of the multi-stream kind (AVX-512, AVX2: where the
+ * processor has them, else they fall back) gives the bits of its scalar
  * reference, step after step (n = 3077: a tail beyond the last 8 lanes),
  * and its streams differ from one another. */
-static void check_simd_equals_scalar(void)
+static void check_simd_equals_scalar(int level)
 {
     const int n = 3077;
     ev_ou *a = ev_ou_alloc_kind(n, 1.0, 7, EV_OU_RNG_XOSHIRO_X8), *b = ev_ou_alloc_kind(n, 1.0, 7, EV_OU_RNG_XOSHIRO_X8);
-    b->simd = 0;
+    a->simd = level;
+    b->simd = EV_OU_SIMD_NONE;
     int same = 1;
     for (int s = 0; s < 2000 && same; s++) {
         ev_ou_step(a, 1e-3, 0.5);
@@ -85,7 +87,7 @@ static void check_simd_equals_scalar(void)
             same = same && ga == gb;
         }
     }
-    CHECK(same, "xoshiro256ss-x8: SIMD and scalar fills differ");
+    CHECK(same, "xoshiro256ss-x8: SIMD level %d and scalar fills differ", level);
     size_t size;
     ev_ou_rng_state(a, &size);
     CHECK(size == 8 * 4 * sizeof(uint64_t), "x8 state has %zu bytes", size);
@@ -104,7 +106,9 @@ int main(void)
         check_normal(kinds[k], 0);
         check_normal(kinds[k], 1);
     }
-    check_simd_equals_scalar();
+    fprintf(stderr, "processor: AVX2 %d, AVX-512 %d\n", ev_cpu_avx2(), ev_cpu_avx512());
+    check_simd_equals_scalar(EV_OU_SIMD_AVX512);
+    check_simd_equals_scalar(EV_OU_SIMD_AVX2);
     const int n = 40000;
     const double sigma = 0.5, tau = 1.0, s2 = sigma * sigma;
     double dts[] = {1e-3, 0.05, 0.5};
