@@ -27,7 +27,7 @@ for p in sys.argv[2:]:
         a = h5py.File(f, "r").attrs
         ds.append(a["d"]); t1.append(a["t1_count"])
         print("%s seed %d: d = %.4f, T1 = %d (%s, dt %g, t1_length %g)" % (p, a["seed"], a["d"], a["t1_count"],
-              a["t1_tension"], a["dt"], a["t1_length"]))
+              a["t1_tension"].decode() if isinstance(a["t1_tension"], bytes) else a["t1_tension"], a["dt"], a["t1_length"]))
     ds = np.array(ds)
     print("%s: d = %.4f +- %.4f (sd, %d seeds; s.e. %.4f), T1 = %.3g" % (p, ds.mean(), ds.std(ddof=1) if len(ds) > 1 else 0,
           len(ds), ds.std(ddof=1) / np.sqrt(len(ds)) if len(ds) > 1 else 0, np.mean(t1)))
