@@ -55,7 +55,7 @@ static inline double min_image1(double x, double L)
 static inline void side_store(ev_ape_work *w, int e, double dx, double dy, double l)
 {
     double *s = w->side;
-    int qp = w->slot[2 * e], qn = w->slot[2 * e + 1];
+    ptrdiff_t qp = w->slot[2 * e], qn = w->slot[2 * e + 1];
     s[qp] = dx;
     s[qp + 4] = dy;
     s[qp + 8] = l;
@@ -171,10 +171,10 @@ static inline __m128d min_image2(__m128d d, __m128d L, __m128d H, __m128d NH, __
 }
 
 /* Side-table entries of edge e from lane `hi` of a length pair. */
-static inline void side_store2(double *s, const int *slot, int e, __m128d d, __m128d l, int hi)
+static inline void side_store2(double *s, const ptrdiff_t *slot, int e, __m128d d, __m128d l, int hi)
 {
     const __m128d sign = _mm_set1_pd(-0.0);
-    int qp = slot[2 * e], qn = slot[2 * e + 1];
+    ptrdiff_t qp = slot[2 * e], qn = slot[2 * e + 1];
     __m128d nd = _mm_xor_pd(d, sign);
     _mm_storel_pd(s + qp, d);
     _mm_storeh_pd(s + qp + 4, d);
@@ -200,18 +200,18 @@ static int list_short(const double *len, int e0, int e1, double lth, int *list, 
 /* Edges [0, ne rounded down to even): vectors, lengths, side table, short list. */
 static int edges_sse2(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist, int *nshort)
 {
-    const int *ev = t->edge_v;
+    const ptrdiff_t *ev = w->pv;
     const __m128d L = _mm_loadu_pd(t->box), H = _mm_mul_pd(_mm_set1_pd(0.5), L);
     const __m128d NH = _mm_sub_pd(_mm_setzero_pd(), H), NL = _mm_sub_pd(_mm_setzero_pd(), L);
     const __m128d LT = _mm_set1_pd(lth);
     double *restrict d = w->d, *restrict len = w->len, *restrict side = w->side;
-    const int *restrict slot = w->slot;
+    const ptrdiff_t *restrict slot = w->slot;
     int e = 0, ns = *nshort, ne = t->ne;
     unsigned m = 0;
     for (; e + 1 < ne; e += 2) {
-        const int *v = ev + 2 * e;
-        __m128d d0 = _mm_sub_pd(_mm_loadu_pd(p + 2 * v[1]), _mm_loadu_pd(p + 2 * v[0]));
-        __m128d d1 = _mm_sub_pd(_mm_loadu_pd(p + 2 * v[3]), _mm_loadu_pd(p + 2 * v[2]));
+        const ptrdiff_t *v = ev + 2 * e;
+        __m128d d0 = _mm_sub_pd(_mm_loadu_pd(p + v[1]), _mm_loadu_pd(p + v[0]));
+        __m128d d1 = _mm_sub_pd(_mm_loadu_pd(p + v[3]), _mm_loadu_pd(p + v[2]));
         d0 = min_image2(d0, L, H, NH, NL, t->box);
         d1 = min_image2(d1, L, H, NH, NL, t->box);
         __m128d q0 = _mm_mul_pd(d0, d0), q1 = _mm_mul_pd(d1, d1);
@@ -316,23 +316,24 @@ static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *restrict p,
 /* ---- AVX2 variants (4 lanes), chosen at run time ---- */
 #define AVX2 __attribute__((target("avx2")))
 
-AVX2 static inline __m256d pair2(const double *p, int i, int j)
+/* (p[i], p[i+1], p[j], p[j+1]): i, j offsets in doubles. */
+AVX2 static inline __m256d pair2(const double *p, ptrdiff_t i, ptrdiff_t j)
 {
-    return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + 2 * i)), _mm_loadu_pd(p + 2 * j), 1);
+    return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + i)), _mm_loadu_pd(p + j), 1);
 }
 
 /* As edges_sse2, four edges per iteration: lanes (x0, y0, x1, y1), (x2, y2, x3, y3). */
 AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist, int *nshort)
 {
-    const int *ev = t->edge_v;
+    const ptrdiff_t *ev = w->pv;
     const __m256d L = _mm256_setr_pd(t->box[0], t->box[1], t->box[0], t->box[1]);
     const __m256d H = _mm256_mul_pd(_mm256_set1_pd(0.5), L), zero = _mm256_setzero_pd();
     const __m256d NH = _mm256_sub_pd(zero, H), NL = _mm256_sub_pd(zero, L), LT = _mm256_set1_pd(lth);
     double *restrict d = w->d, *restrict len = w->len, *restrict side = w->side;
-    const int *restrict slot = w->slot;
+    const ptrdiff_t *restrict slot = w->slot;
     int e = 0, ns = *nshort, ne = t->ne;
     for (; e + 3 < ne; e += 4) {
-        const int *v = ev + 2 * e;
+        const ptrdiff_t *v = ev + 2 * e;
         __m256d D[2] = {_mm256_sub_pd(pair2(p, v[1], v[3]), pair2(p, v[0], v[2])),
                         _mm256_sub_pd(pair2(p, v[5], v[7]), pair2(p, v[4], v[6]))};
         for (int k = 0; k < 2; k++) {
@@ -351,7 +352,7 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
         __m256d l = _mm256_permute4x64_pd(_mm256_sqrt_pd(q), 0xd8);
         _mm256_storeu_pd(len + e, l);
         for (int i = 0; i < 4; i++) {
-            int qp = slot[2 * (e + i)], qn = slot[2 * (e + i) + 1];
+            ptrdiff_t qp = slot[2 * (e + i)], qn = slot[2 * (e + i) + 1];
             double x = d[2 * (e + i)], y = d[2 * (e + i) + 1], li = len[e + i];
             side[qp] = x;
             side[qp + 4] = y;
@@ -517,9 +518,10 @@ ev_ape_work *ev_ape_work_alloc(int ne, int nc)
     w->perim = calloc(nc4 + 1, sizeof *w->perim);
     w->boff = calloc((size_t)nblocks(nc) + 1, sizeof *w->boff); /* side table: by ev_ape_work_bind */
     w->slot = calloc((size_t)ne * 2 + 1, sizeof *w->slot);
+    w->pv = calloc((size_t)ne * 2 + 1, sizeof *w->pv);
     w->contrib = calloc((size_t)ne * 4 + 4, sizeof *w->contrib);
     w->vh = calloc((size_t)ne * 2 + 1, sizeof *w->vh);
-    if (!w->d || !w->len || !w->area || !w->perim || !w->boff || !w->slot || !w->contrib || !w->vh) goto fail;
+    if (!w->d || !w->len || !w->area || !w->perim || !w->boff || !w->slot || !w->pv || !w->contrib || !w->vh) goto fail;
     return w;
 fail:
     ev_ape_work_free(w);
@@ -537,6 +539,7 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w->side);
     free(w->boff);
     free(w->slot);
+    free(w->pv);
     free(w->contrib);
     free(w->vh_off);
     free(w->vh);
@@ -613,6 +616,11 @@ void ev_ape_work_rebind_vertices(ev_ape_work *w, const ev_tissue *t, const int *
         int v = verts[i], k0 = w->vh_off[v], deg = t->vert_deg[v];
         const int *ve = t->vert_e + (size_t)v * EV_MAX_DEGREE;
         int *h = w->vh + k0;
+        for (int k = 0; k < deg; k++) { /* end-point offsets of v's edges */
+            int e = ve[k];
+            w->pv[2 * e] = 2 * (ptrdiff_t)t->edge_v[2 * e];
+            w->pv[2 * e + 1] = 2 * (ptrdiff_t)t->edge_v[2 * e + 1];
+        }
         for (int k = 0; k < deg; k++) { /* insertion sort by edge index */
             int e = ve[k], code = 4 * e + (t->edge_v[2 * e] == v ? 0 : 2), m = k;
             while (m > 0 && h[m - 1] > code) {

@@ -53,6 +53,8 @@
 
 #include "ev_tissue.h"
 
+#include <stddef.h>
+
 typedef struct ev_ape_params {
     double kA; /* area modulus (paper: 100) */
     double P0; /* preferred perimeter (paper: 3.72) */
@@ -71,7 +73,8 @@ typedef struct ev_ape_work {
     size_t side_n;    /* doubles allocated in side */
     int *boff;        /* [nblocks(nc) + 1] first double of each block's rows in side */
     long layouts;     /* times the side table was laid out (bind + T1 overflows) */
-    int *slot;        /* [ne][2] offsets into side */
+    ptrdiff_t *slot;  /* [ne][2] offsets into side */
+    ptrdiff_t *pv;    /* [ne][2] 2 * edge_v: offsets of each edge's end points in the positions */
     double *contrib;  /* [ne][4] gradient contributions: tail (x, y), head (x, y) */
     int *vh_off;      /* [nv + 1] start of each vertex's list in vh */
     int *vh;          /* [2 ne] 4 e (v is e's tail) or 4 e + 2 (head), increasing e */
