@@ -60,6 +60,7 @@ static const gsl_rng_type *kind_type(int kind)
 _Alignas(64) double ev_zig_x[ZIG_N + 1];
 _Alignas(64) double ev_zig_x1[ZIG_N];
 double ev_zig_f[ZIG_N + 1];
+double ev_zig_t[ZIG_N + 1], ev_zig_s[ZIG_N];
 static int zig_ready;
 
 void ev_zig_init(void)
@@ -74,6 +75,9 @@ void ev_zig_init(void)
     ev_zig_x[ZIG_N] = 0.0;
     for (int i = 0; i <= ZIG_N; i++) ev_zig_f[i] = exp(-0.5 * ev_zig_x[i] * ev_zig_x[i]);
     for (int i = 0; i < ZIG_N; i++) ev_zig_x1[i] = ev_zig_x[i + 1];
+    for (int i = 0; i <= ZIG_N; i++) ev_zig_t[i] = 0.5 * ev_zig_x[i] * ev_zig_x[i];
+    ev_zig_s[0] = 0.0; /* layer 0 has no wedge (tail) */
+    for (int i = 1; i < ZIG_N; i++) ev_zig_s[i] = (ev_zig_f[i] - ev_zig_f[i + 1]) / (ev_zig_t[i] - ev_zig_t[i + 1]);
     zig_ready = 1;
 }
 

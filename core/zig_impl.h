@@ -54,7 +54,25 @@ static const double ZIG_R = 3.442619855899, ZIG_V = 9.91256303526217e-3;
 extern _Alignas(64) double ev_zig_x[ZIG_N + 1];
 extern _Alignas(64) double ev_zig_x1[ZIG_N];
 extern double ev_zig_f[ZIG_N + 1];
+/* ev_zig_t[i] = ev_zig_x[i]^2 / 2; ev_zig_s[i] (i >= 1) the slope of the
+ * chord of exp(-t) from t[i+1] to t[i]: (f[i] - f[i+1]) / (t[i] - t[i+1]). */
+extern double ev_zig_t[ZIG_N + 1], ev_zig_s[ZIG_N];
 void ev_zig_init(void);
+
+/* The wedge test y < exp(-x^2/2) for layer i >= 1 (x in [zx[i+1], zx[i]]),
+ * decided without exp where the curve's bounds in t = x^2/2 suffice: above
+ * its tangent at t[i+1] (exp is convex in t) and below its chord over
+ * [t[i+1], t[i]]; a point within ZIG_SQUEEZE of either bound goes to exp,
+ * so the decision is the exp test's (the bounds' rounding errors are
+ * ~1e-15). Same draws, no exp in ~90 % of the wedge tests. */
+#define ZIG_SQUEEZE 1e-12
+static inline int zig_below(int i, double x, double y)
+{
+    double t = 0.5 * x * x, dt = t - ev_zig_t[i + 1];
+    if (y < ev_zig_f[i + 1] * (1.0 - dt) - ZIG_SQUEEZE) return 1;     /* below the tangent */
+    if (y > ev_zig_f[i + 1] + ev_zig_s[i] * dt + ZIG_SQUEEZE) return 0; /* above the chord */
+    return y < exp(-0.5 * x * x);
+}
 
 /* The rare part of a draw: wedge test or tail for layer i at abscissa x
  * (from word w); returns 1 and *out on acceptance, 0 to start again. */
@@ -70,7 +88,7 @@ static inline int zig_slow(xoshiro_state *st, int i, double x, double *out)
         return 1;
     }
     double y = ev_zig_f[i] + (double)(xoshiro_next(st) >> 11) * 0x1.0p-53 * (ev_zig_f[i + 1] - ev_zig_f[i]);
-    if (y < exp(-0.5 * x * x)) {
+    if (zig_below(i, x, y)) {
         *out = x;
         return 1;
     }

@@ -3,6 +3,7 @@
  * n = 40000 independent tensions. Bounds are 5 standard errors of the
  * estimators: var(x^2) = 2 sigma^4, var(x(0) x(t)) = sigma^4 (1 + rho^2). */
 #include "epivae.h"
+#include "zig_impl.h" /* internal: the wedge squeeze */
 #include "../ev_test.h"
 
 #include <gsl/gsl_errno.h>
@@ -98,6 +99,33 @@ static void check_simd_equals_scalar(int level)
     ev_ou_free(b);
 }
 
+/* The exp-free bounds of the ziggurat's wedge test decide as exp does:
+ * 4e6 random points in the wedges of layers 1..127 plus the corners. */
+static void check_wedge_squeeze(void)
+{
+    ev_zig_init();
+    xoshiro_state st = {{1, 2, 3, 4}};
+    long differ = 0, decided = 0, n = 0;
+    for (long k = 0; k < 4000000; k++) {
+        int i = 1 + (int)(xoshiro_next(&st) % 127);
+        double ux = (double)(xoshiro_next(&st) >> 11) * 0x1.0p-53, uy = (double)(xoshiro_next(&st) >> 11) * 0x1.0p-53;
+        if (k < 127 * 4) { /* corners */
+            i = 1 + (int)(k / 4);
+            ux = (k & 1) ? 1.0 : 0.0;
+            uy = (k & 2) ? 1.0 : 0.0;
+        }
+        double x = ev_zig_x[i + 1] + ux * (ev_zig_x[i] - ev_zig_x[i + 1]);
+        double y = ev_zig_f[i] + uy * (ev_zig_f[i + 1] - ev_zig_f[i]);
+        double t = 0.5 * x * x, dt = t - ev_zig_t[i + 1];
+        decided += y < ev_zig_f[i + 1] * (1.0 - dt) - ZIG_SQUEEZE || y > ev_zig_f[i + 1] + ev_zig_s[i] * dt + ZIG_SQUEEZE;
+        differ += zig_below(i, x, y) != (y < exp(-0.5 * x * x));
+        n++;
+    }
+    fprintf(stderr, "wedge squeeze: %ld points, %.1f %% decided without exp, %ld differ\n", n, 100.0 * decided / n, differ);
+    CHECK(differ == 0, "wedge squeeze disagrees with exp at %ld of %ld points", differ, n);
+    CHECK(decided > n / 2, "wedge squeeze decides only %ld of %ld points", decided, n);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -107,6 +135,7 @@ int main(void)
         check_normal(kinds[k], 1);
     }
     fprintf(stderr, "processor: AVX2 %d, AVX-512 %d\n", ev_cpu_avx2(), ev_cpu_avx512());
+    check_wedge_squeeze();
     check_simd_equals_scalar(EV_OU_SIMD_AVX512);
     check_simd_equals_scalar(EV_OU_SIMD_AVX2);
     const int n = 40000;
