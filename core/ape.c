@@ -299,13 +299,13 @@ static inline __m128d vertex2(const double *restrict contrib, const int *restric
     return g;
 }
 
-static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *restrict p, double dt)
+static void descend_sse2(const ev_tissue *t, ev_ape_work *w, double *restrict p, double dt, int v0)
 {
     const __m128d L = _mm_loadu_pd(t->box), DT = _mm_set1_pd(dt), zero = _mm_setzero_pd();
     const double *restrict contrib = w->contrib;
     const int *restrict vh = w->vh, *restrict off = w->vh_off;
     const int nv = t->nv;
-    for (int v = 0; v < nv; v++) {
+    for (int v = v0; v < nv; v++) {
         __m128d x = _mm_sub_pd(_mm_loadu_pd(p + 2 * v), _mm_mul_pd(DT, vertex2(contrib, vh, off[v], off[v + 1])));
         /* x < 0: x - (-L); x >= L: x - L; else x - 0 */
         __m128d o = _mm_or_pd(_mm_and_pd(_mm_cmpge_pd(x, L), L), _mm_and_pd(_mm_cmplt_pd(x, zero), _mm_sub_pd(zero, L)));
@@ -429,6 +429,28 @@ AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const doub
     }
     return e;
 }
+/* As descend_sse2 for tissues whose vertices are all three-fold (lists at
+ * 3 v), two vertices per iteration: lanes (x_v, y_v, x_v+1, y_v+1), each lane
+ * with the operations of the SSE2 loop. Returns the first vertex not done. */
+AVX2 static int descend_avx2_deg3(const ev_tissue *t, ev_ape_work *w, double *restrict p, double dt)
+{
+    const __m256d L = _mm256_setr_pd(t->box[0], t->box[1], t->box[0], t->box[1]), DT = _mm256_set1_pd(dt);
+    const __m256d zero = _mm256_setzero_pd(), NL = _mm256_sub_pd(zero, L);
+    const double *restrict c = w->contrib;
+    const int *restrict vh = w->vh;
+    const int nv = t->nv;
+    int v = 0;
+    for (; v + 1 < nv; v += 2) {
+        const int *h = vh + 3 * v;
+        __m256d g = _mm256_add_pd(zero, pair2(c, h[0], h[3]));
+        g = _mm256_add_pd(g, pair2(c, h[1], h[4]));
+        g = _mm256_add_pd(g, pair2(c, h[2], h[5]));
+        __m256d x = _mm256_sub_pd(_mm256_loadu_pd(p + 2 * v), _mm256_mul_pd(DT, g));
+        __m256d o = _mm256_or_pd(_mm256_and_pd(_mm256_cmp_pd(x, L, _CMP_GE_OQ), L), _mm256_and_pd(_mm256_cmp_pd(x, zero, _CMP_LT_OQ), NL));
+        _mm256_storeu_pd(p + 2 * v, _mm256_sub_pd(x, o));
+    }
+    return v;
+}
 #undef AVX2
 
 #endif /* APE_X86 */
@@ -492,7 +514,8 @@ void ev_ape_descend(const ev_tissue *t, const ev_ape_params *par, const double *
 {
     contributions(t, par, tension, w);
 #if APE_X86
-    descend_sse2(t, w, p, dt);
+    int v0 = ev_cpu_avx2() && w->deg3 ? descend_avx2_deg3(t, w, p, dt) : 0;
+    descend_sse2(t, w, p, dt, v0);
 #else
     for (int v = 0; v < t->nv; v++) {
         double gx, gy;
@@ -646,7 +669,11 @@ int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t)
     }
     w->nv = t->nv;
     w->vh_off[0] = 0;
-    for (int v = 0; v < t->nv; v++) w->vh_off[v + 1] = w->vh_off[v] + t->vert_deg[v];
+    w->deg3 = 1;
+    for (int v = 0; v < t->nv; v++) {
+        w->vh_off[v + 1] = w->vh_off[v] + t->vert_deg[v];
+        if (t->vert_deg[v] != 3) w->deg3 = 0;
+    }
     if (w->vh_off[t->nv] != 2 * t->ne)
         return ev_error_set(EV_ETOPOLOGY, "vertex degrees add up to %d, not twice the %d edges", w->vh_off[t->nv], t->ne);
     int st = layout(w, t); /* entries: by the edge pass */

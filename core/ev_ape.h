@@ -65,6 +65,7 @@ typedef struct ev_ape_params {
 typedef struct ev_ape_work {
     int ne, nc;       /* capacity [edges], [cells] */
     int nv;           /* vertices the incidence lists were made for (0: none yet) */
+    int deg3;         /* 1 when every vertex is three-fold (lists at 3 v; T1s keep degrees) */
     double *d;        /* [ne][2] edge vectors */
     double *len;      /* [ne] edge lengths */
     double *area;     /* [nc] signed cell areas */
