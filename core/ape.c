@@ -90,6 +90,8 @@ static inline void cell1(const ev_ape_work *w, int c, int n)
     }
     w->area[c] = 0.5 * A;
     w->perim[c] = P;
+    w->ap[2 * c] = w->area[c];
+    w->ap[2 * c + 1] = P;
 }
 
 /* Constants of pass 3, computed once per call exactly as the formulas say. */
@@ -248,8 +250,11 @@ static int cells_sse2(const ev_tissue *t, ev_ape_work *w)
             Y = _mm_add_pd(Y, sy);
             P = _mm_add_pd(P, _mm_loadu_pd(s + 8));
         }
-        _mm_storeu_pd(w->area + c, _mm_mul_pd(half, A));
+        A = _mm_mul_pd(half, A);
+        _mm_storeu_pd(w->area + c, A);
         _mm_storeu_pd(w->perim + c, P);
+        _mm_storeu_pd(w->ap + 2 * c, _mm_unpacklo_pd(A, P));
+        _mm_storeu_pd(w->ap + 2 * c + 2, _mm_unpackhi_pd(A, P));
     }
     return c;
 }
@@ -387,8 +392,12 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
             Y = _mm256_add_pd(Y, sy);
             P = _mm256_add_pd(P, _mm256_loadu_pd(s + 8));
         }
-        _mm256_storeu_pd(w->area + c, _mm256_mul_pd(half, A));
+        A = _mm256_mul_pd(half, A);
+        _mm256_storeu_pd(w->area + c, A);
         _mm256_storeu_pd(w->perim + c, P);
+        __m256d lo = _mm256_unpacklo_pd(A, P), hi = _mm256_unpackhi_pd(A, P); /* (A0 P0 A2 P2), (A1 P1 A3 P3) */
+        _mm256_storeu_pd(w->ap + 2 * c, _mm256_permute2f128_pd(lo, hi, 0x20));
+        _mm256_storeu_pd(w->ap + 2 * c + 4, _mm256_permute2f128_pd(lo, hi, 0x31));
     }
     return c;
 }
@@ -398,17 +407,19 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
 AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
 {
     const int *ec = t->edge_c;
-    const double *area = w->area, *perim = w->perim;
+    const double *restrict ap = w->ap;
     const __m256d two = _mm256_set1_pd(2.0), P02 = _mm256_set1_pd(k->P02), kAh = _mm256_set1_pd(k->kAh);
     const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
     double *restrict g = w->contrib;
     int e = 0;
     for (; e + 3 < t->ne; e += 4) {
         const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 cl2 cr2 cl3 cr3 */
-        __m256d pl = _mm256_setr_pd(perim[c[0]], perim[c[4]], perim[c[2]], perim[c[6]]);
-        __m256d pr = _mm256_setr_pd(perim[c[1]], perim[c[5]], perim[c[3]], perim[c[7]]);
-        __m256d al = _mm256_setr_pd(area[c[0]], area[c[4]], area[c[2]], area[c[6]]);
-        __m256d ar = _mm256_setr_pd(area[c[1]], area[c[5]], area[c[3]], area[c[7]]);
+        /* (area, perim) pairs of the left / right cells of edges 0, 1 and 2, 3;
+         * unpacking leaves the lanes in the order (0, 2, 1, 3) */
+        __m256d l01 = pair2(ap, 2 * (ptrdiff_t)c[0], 2 * (ptrdiff_t)c[2]), l23 = pair2(ap, 2 * (ptrdiff_t)c[4], 2 * (ptrdiff_t)c[6]);
+        __m256d r01 = pair2(ap, 2 * (ptrdiff_t)c[1], 2 * (ptrdiff_t)c[3]), r23 = pair2(ap, 2 * (ptrdiff_t)c[5], 2 * (ptrdiff_t)c[7]);
+        __m256d al = _mm256_unpacklo_pd(l01, l23), pl = _mm256_unpackhi_pd(l01, l23);
+        __m256d ar = _mm256_unpacklo_pd(r01, r23), pr = _mm256_unpackhi_pd(r01, r23);
         __m256d T = _mm256_mul_pd(two, _mm256_sub_pd(_mm256_add_pd(pl, pr), P02));
         if (tension) T = _mm256_add_pd(T, _mm256_permute4x64_pd(_mm256_loadu_pd(tension + e), 0xd8));
         __m256d ca = _mm256_mul_pd(kAh, _mm256_sub_pd(al, ar));
@@ -539,12 +550,13 @@ ev_ape_work *ev_ape_work_alloc(int ne, int nc)
     w->len = calloc((size_t)ne + 1, sizeof *w->len);
     w->area = calloc(nc4 + 1, sizeof *w->area);
     w->perim = calloc(nc4 + 1, sizeof *w->perim);
+    w->ap = calloc(2 * nc4 + 2, sizeof *w->ap);
     w->boff = calloc((size_t)nblocks(nc) + 1, sizeof *w->boff); /* side table: by ev_ape_work_bind */
     w->slot = calloc((size_t)ne * 2 + 1, sizeof *w->slot);
     w->pv = calloc((size_t)ne * 2 + 1, sizeof *w->pv);
     w->contrib = calloc((size_t)ne * 4 + 4, sizeof *w->contrib);
     w->vh = calloc((size_t)ne * 2 + 1, sizeof *w->vh);
-    if (!w->d || !w->len || !w->area || !w->perim || !w->boff || !w->slot || !w->pv || !w->contrib || !w->vh) goto fail;
+    if (!w->d || !w->len || !w->area || !w->perim || !w->ap || !w->boff || !w->slot || !w->pv || !w->contrib || !w->vh) goto fail;
     return w;
 fail:
     ev_ape_work_free(w);
@@ -559,6 +571,7 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w->len);
     free(w->area);
     free(w->perim);
+    free(w->ap);
     free(w->side);
     free(w->boff);
     free(w->slot);
