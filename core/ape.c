@@ -356,15 +356,26 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
         __m256d q = _mm256_hadd_pd(_mm256_mul_pd(D[0], D[0]), _mm256_mul_pd(D[1], D[1])); /* l0 l2 l1 l3 squared */
         __m256d l = _mm256_permute4x64_pd(_mm256_sqrt_pd(q), 0xd8);
         _mm256_storeu_pd(len + e, l);
+        /* side-table entries straight from the registers: (x, y) of edges
+         * 0..3, their negations (sign flip) and the lengths */
+        const __m128d sign = _mm_set1_pd(-0.0);
+        const __m128d dv[4] = {_mm256_castpd256_pd128(D[0]), _mm256_extractf128_pd(D[0], 1), _mm256_castpd256_pd128(D[1]),
+                               _mm256_extractf128_pd(D[1], 1)};
+        const __m128d lv[2] = {_mm256_castpd256_pd128(l), _mm256_extractf128_pd(l, 1)};
         for (int i = 0; i < 4; i++) {
             ptrdiff_t qp = slot[2 * (e + i)], qn = slot[2 * (e + i) + 1];
-            double x = d[2 * (e + i)], y = d[2 * (e + i) + 1], li = len[e + i];
-            side[qp] = x;
-            side[qp + 4] = y;
-            side[qp + 8] = li;
-            side[qn] = -x;
-            side[qn + 4] = -y;
-            side[qn + 8] = li;
+            __m128d nd = _mm_xor_pd(dv[i], sign);
+            _mm_storel_pd(side + qp, dv[i]);
+            _mm_storeh_pd(side + qp + 4, dv[i]);
+            _mm_storel_pd(side + qn, nd);
+            _mm_storeh_pd(side + qn + 4, nd);
+            if (i & 1) {
+                _mm_storeh_pd(side + qp + 8, lv[i >> 1]);
+                _mm_storeh_pd(side + qn + 8, lv[i >> 1]);
+            } else {
+                _mm_storel_pd(side + qp + 8, lv[i >> 1]);
+                _mm_storel_pd(side + qn + 8, lv[i >> 1]);
+            }
         }
         int m = _mm256_movemask_pd(_mm256_cmp_pd(l, LT, _CMP_LT_OQ));
         if (__builtin_expect(m, 0) && shortlist)
