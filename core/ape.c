@@ -10,6 +10,7 @@
 #include "ev_error.h"
 
 #include <limits.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -415,14 +416,14 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
 
 /* As contrib_sse2, four edges per iteration in lane order (0, 2, 1, 3), the
  * order in which unpacking (x0, y0, x1, y1), (x2, y2, x3, y3) leaves them. */
-AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
+AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w, int e0)
 {
     const int *ec = t->edge_c;
     const double *restrict ap = w->ap;
     const __m256d two = _mm256_set1_pd(2.0), P02 = _mm256_set1_pd(k->P02), kAh = _mm256_set1_pd(k->kAh);
     const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
     double *restrict g = w->contrib;
-    int e = 0;
+    int e = e0;
     for (; e + 3 < t->ne; e += 4) {
         const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 cl2 cr2 cl3 cr3 */
         /* (area, perim) pairs of the left / right cells of edges 0, 1 and 2, 3;
@@ -475,6 +476,63 @@ AVX2 static int descend_avx2_deg3(const ev_tissue *t, ev_ape_work *w, double *re
 }
 #undef AVX2
 
+/* ---- AVX-512 variant of the contribution pass (8 lanes) ---- */
+#define AVX512 __attribute__((target("avx512f,avx512dq")))
+
+/* (p[i0], p[i0+1], p[i1], p[i1+1], ..., p[i3+1]): four pairs, offsets in doubles. */
+AVX512 static inline __m512d quad2(const double *p, ptrdiff_t i0, ptrdiff_t i1, ptrdiff_t i2, ptrdiff_t i3)
+{
+    __m512d r = _mm512_castpd128_pd512(_mm_loadu_pd(p + i0));
+    r = _mm512_insertf64x2(r, _mm_loadu_pd(p + i1), 1);
+    r = _mm512_insertf64x2(r, _mm_loadu_pd(p + i2), 2);
+    return _mm512_insertf64x2(r, _mm_loadu_pd(p + i3), 3);
+}
+
+/* As contrib_avx2, eight edges per iteration in the lane order
+ * (0, 4, 1, 5, 2, 6, 3, 7) that unpacking the pairs of edges 0-3 and 4-7
+ * leaves; every lane does contrib1's operations. */
+AVX512 static int contrib_avx512(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
+{
+    const int *ec = t->edge_c;
+    const double *restrict ap = w->ap;
+    const __m512d two = _mm512_set1_pd(2.0), P02 = _mm512_set1_pd(k->P02), kAh = _mm512_set1_pd(k->kAh);
+    const __m512d zero = _mm512_setzero_pd();
+    const __m512i sign = _mm512_set1_epi64(INT64_MIN);
+    const __m512i order = _mm512_setr_epi64(0, 4, 1, 5, 2, 6, 3, 7);
+    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    double *restrict g = w->contrib;
+    int e = 0;
+    for (; e + 7 < t->ne; e += 8) {
+        const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 ... cl7 cr7 */
+#define AP(j) (2 * (ptrdiff_t)c[j])
+        __m512d l03 = quad2(ap, AP(0), AP(2), AP(4), AP(6)), l47 = quad2(ap, AP(8), AP(10), AP(12), AP(14));
+        __m512d r03 = quad2(ap, AP(1), AP(3), AP(5), AP(7)), r47 = quad2(ap, AP(9), AP(11), AP(13), AP(15));
+#undef AP
+        __m512d al = _mm512_unpacklo_pd(l03, l47), pl = _mm512_unpackhi_pd(l03, l47);
+        __m512d ar = _mm512_unpacklo_pd(r03, r47), pr = _mm512_unpackhi_pd(r03, r47);
+        __m512d T = _mm512_mul_pd(two, _mm512_sub_pd(_mm512_add_pd(pl, pr), P02));
+        if (tension) T = _mm512_add_pd(T, _mm512_permutexvar_pd(order, _mm512_loadu_pd(tension + e)));
+        __m512d ca = _mm512_mul_pd(kAh, _mm512_sub_pd(al, ar));
+        __m512d d03 = _mm512_loadu_pd(w->d + 2 * e), d47 = _mm512_loadu_pd(w->d + 2 * e + 8);
+        __m512d dx = _mm512_unpacklo_pd(d03, d47), dy = _mm512_unpackhi_pd(d03, d47);
+        __m512d l = _mm512_permutexvar_pd(order, _mm512_loadu_pd(w->len + e));
+        __m512d s = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(l, zero, _CMP_GT_OQ), _mm512_div_pd(T, l));
+        __m512d ux = _mm512_mul_pd(s, dx), uy = _mm512_mul_pd(s, dy);
+        __m512d nca = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(ca), sign));
+        __m512d rx = _mm512_mul_pd(ca, dy), ry = _mm512_mul_pd(nca, dx);
+        __m512d tx = _mm512_sub_pd(rx, ux), ty = _mm512_sub_pd(ry, uy), hx = _mm512_add_pd(rx, ux), hy = _mm512_add_pd(ry, uy);
+        __m512d t03 = _mm512_unpacklo_pd(tx, ty), h03 = _mm512_unpacklo_pd(hx, hy); /* (x, y) of edges 0..3 */
+        __m512d t47 = _mm512_unpackhi_pd(tx, ty), h47 = _mm512_unpackhi_pd(hx, hy); /* edges 4..7 */
+        double *o = g + 4 * (size_t)e; /* per edge: tail (x, y), head (x, y) */
+        _mm512_storeu_pd(o, _mm512_permutex2var_pd(t03, lo, h03));
+        _mm512_storeu_pd(o + 8, _mm512_permutex2var_pd(t03, hi, h03));
+        _mm512_storeu_pd(o + 16, _mm512_permutex2var_pd(t47, lo, h47));
+        _mm512_storeu_pd(o + 24, _mm512_permutex2var_pd(t47, hi, h47));
+    }
+    return e;
+}
+#undef AVX512
+
 #endif /* APE_X86 */
 
 /* ---- passes ---- */
@@ -519,7 +577,8 @@ static void contributions(const ev_tissue *t, const ev_ape_params *par, const do
     grad_const k = grad_const_make(par);
     int e = 0;
 #if APE_X86
-    e = ev_cpu_avx2() ? contrib_avx2(t, &k, tension, w) : contrib_sse2(t, &k, tension, w);
+    if (ev_cpu_avx512()) e = contrib_avx512(t, &k, tension, w);
+    e = ev_cpu_avx2() ? contrib_avx2(t, &k, tension, w, e) : contrib_sse2(t, &k, tension, w);
 #endif
     for (; e < t->ne; e++) contrib1(t, &k, tension, w, e);
 }

@@ -26,7 +26,7 @@
  *      increasing edge index (so the sums do not depend on the pass order).
  * Every floating-point operation and the order of every sum are fixed by
  * these formulas (no reassociation, no fused multiply-add), so the SIMD
- * kernels (SSE2 on x86-64, AVX2 where the processor has it) and the scalar
+ * kernels (SSE2 on x86-64, AVX2 where the processor has it, AVX-512 for pass 3) and the scalar
  * ones give the same bits.
  *
  * Cell-side table (layout contract): cells go in blocks of four (block
