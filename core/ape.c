@@ -251,11 +251,8 @@ static int cells_sse2(const ev_tissue *t, ev_ape_work *w)
             Y = _mm_add_pd(Y, sy);
             P = _mm_add_pd(P, _mm_loadu_pd(s + 8));
         }
-        A = _mm_mul_pd(half, A);
-        _mm_storeu_pd(w->area + c, A);
-        _mm_storeu_pd(w->perim + c, P);
-        _mm_storeu_pd(w->ap + 2 * c, _mm_unpacklo_pd(A, P));
-        _mm_storeu_pd(w->ap + 2 * c + 2, _mm_unpackhi_pd(A, P));
+        _mm_storeu_pd(w->area + c, _mm_mul_pd(half, A));
+        _mm_storeu_pd(w->perim + c, P); /* no ap: only the AVX2 passes, which run together, use it */
     }
     return c;
 }

@@ -70,7 +70,8 @@ typedef struct ev_ape_work {
     double *len;      /* [ne] edge lengths */
     double *area;     /* [nc] signed cell areas */
     double *perim;    /* [nc] cell perimeters */
-    double *ap;       /* [nc][2] (area, perim) again, interleaved for the AVX2 edge pass */
+    double *ap;       /* [nc][2] (area, perim) again, interleaved for the AVX2/AVX-512 contribution
+                         passes; written by the AVX2 cell pass and the scalar one (SSE2 path: unused) */
     double *side;     /* cell-side table (see above): boff[nblocks] (+1) doubles in use */
     size_t side_n;    /* doubles allocated in side */
     int *boff;        /* [nblocks(nc) + 1] first double of each block's rows in side */

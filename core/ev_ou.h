@@ -12,8 +12,9 @@
  *   EV_OU_RNG_XOSHIRO_X8 (default since 0.2.0): ev_ou_rng_xoshiro256ss_x8,
  *     eight interleaved xoshiro256** streams (edge k draws from stream k mod
  *     8) with the same ziggurat on the low 52 bits of each word, eight draws
- *     side by side in AVX2 registers (~0.5 ns per Gaussian here; definition
- *     and seeding in ou_x8.c; the scalar code gives the same bits);
+ *     side by side in one AVX-512 register or two AVX2 ones (~1.5 ns per
+ *     Gaussian here; definition and seeding in ou_x8.c; the scalar code gives
+ *     the same bits);
  *   EV_OU_RNG_XOSHIRO: ev_ou_rng_xoshiro256ss, xoshiro256** (Blackman
  *     & Vigna) registered as a gsl_rng_type, with this module's own 128-layer
  *     ziggurat (Marsaglia & Tsang's method, tables built at first use in double
@@ -59,8 +60,8 @@ typedef struct ev_ou {
     gsl_rng *rng;   /* owned */
     int simd;       /* highest kernel used where the processor has it (same bits at every level):
                        EV_OU_SIMD_AVX512 (default), EV_OU_SIMD_AVX2, EV_OU_SIMD_NONE (scalar reference) */
-    int *pend_k;    /* xoshiro256ss-x8 only: [n + 8] scratch (edges whose draw is completed in pass 2) */
-    uint64_t *pend_w; /* ... and [n] their first words (both with 8 spare entries) */
+    int *pend_k;    /* xoshiro256ss-x8 only, [n + 8] scratch: edges whose draw is completed in pass 2 */
+    uint64_t *pend_w; /* ... and [n + 8] their first words (8 spare entries: whole-register stores) */
     double dt_cached, decay, amp; /* e^(-dt/tau), sqrt(1 - e^(-2dt/tau)) for dt_cached */
 } ev_ou;
 

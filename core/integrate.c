@@ -57,7 +57,7 @@ int ev_integrate_params_check(const ev_integrate_params *p)
     if (!(p->t1_length > 1 && p->t1_length * p->t1_threshold < 1))
         return ev_error_set(EV_EINVAL, "T1 length factor must exceed 1 (the new edge must not be short again) and keep the edge below 1 (got %g)", p->t1_length);
     if (p->t1_tension < 0 || p->t1_tension > 3) return ev_error_set(EV_EINVAL, "unknown T1 tension rule %d", p->t1_tension);
-    if (p->rng != EV_OU_RNG_XOSHIRO && p->rng != EV_OU_RNG_GSL_TAUS2 && p->rng != EV_OU_RNG_XOSHIRO_X8) return ev_error_set(EV_EINVAL, "unknown generator kind %d", p->rng);
+    if (p->rng < 0 || ev_ou_rng_parse(ev_ou_rng_kind_name(p->rng)) != p->rng) return ev_error_set(EV_EINVAL, "unknown generator kind %d", p->rng);
     if (!(p->history_interval > 0 && isfinite(p->history_interval))) return ev_error_set(EV_EINVAL, "history interval must be positive");
     return EV_OK;
 }

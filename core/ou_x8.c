@@ -45,16 +45,24 @@ typedef struct x8_state {
     uint64_t s[4][LANES]; /* component j of lane l */
 } x8_state;
 
+static void lane_get(const x8_state *st, int l, xoshiro_state *one)
+{
+    for (int j = 0; j < 4; j++) one->s[j] = st->s[j][l];
+}
+
+static void lane_put(x8_state *st, int l, const xoshiro_state *one)
+{
+    for (int j = 0; j < 4; j++) st->s[j][l] = one->s[j];
+}
+
 static void lanes_get(const x8_state *st, xoshiro_state one[LANES])
 {
-    for (int l = 0; l < LANES; l++)
-        for (int j = 0; j < 4; j++) one[l].s[j] = st->s[j][l];
+    for (int l = 0; l < LANES; l++) lane_get(st, l, &one[l]);
 }
 
 static void lanes_put(x8_state *st, const xoshiro_state one[LANES])
 {
-    for (int l = 0; l < LANES; l++)
-        for (int j = 0; j < 4; j++) st->s[j][l] = one[l].s[j];
+    for (int l = 0; l < LANES; l++) lane_put(st, l, &one[l]);
 }
 
 static inline double u52(uint64_t w) { return (double)(w & 0xfffffffffffffULL) * 0x1.0p-52; }
@@ -250,11 +258,11 @@ void ev_ou_x8_fill(void *state, int n, double *x, double f, double s, int simd, 
 
 double ev_ou_x8_draw(void *state)
 {
-    xoshiro_state lane[LANES];
-    lanes_get(state, lane);
-    uint64_t w = xoshiro_next(&lane[0]);
-    double g = fast_accepts(w) ? zig_sign(abscissa(w), w) : finish_draw(&lane[0], w);
-    lanes_put(state, lane);
+    xoshiro_state one;
+    lane_get(state, 0, &one);
+    uint64_t w = xoshiro_next(&one);
+    double g = fast_accepts(w) ? zig_sign(abscissa(w), w) : finish_draw(&one, w);
+    lane_put(state, 0, &one);
     return g;
 }
 
@@ -270,11 +278,10 @@ static void x8_set(void *vstate, unsigned long seed)
 
 static uint64_t x8_word(void *vstate)
 {
-    x8_state *st = vstate;
     xoshiro_state one;
-    for (int j = 0; j < 4; j++) one.s[j] = st->s[j][0];
+    lane_get(vstate, 0, &one);
     uint64_t w = xoshiro_next(&one);
-    for (int j = 0; j < 4; j++) st->s[j][0] = one.s[j];
+    lane_put(vstate, 0, &one);
     return w;
 }
 
