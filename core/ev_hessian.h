@@ -34,11 +34,21 @@ void ev_hessian_projected_cell(const ev_projected_params *p, double A, double P,
  * unknown 2v + k is coordinate k of vertex v. NULL on failure. */
 ev_sparse *ev_hessian_pattern(const ev_tissue *t);
 
+/* Where each cell's block goes in K: for every cell c (n sides, m = 2n
+ * unknowns) the m (m + 1) / 2 value positions (ev_sparse_index) of its upper
+ * triangle, row by row, so that the assembly needs no search. Built once per
+ * (tissue topology, pattern); NULL on failure (message set). */
+typedef struct ev_hessian_map ev_hessian_map;
+ev_hessian_map *ev_hessian_map_alloc(const ev_tissue *t, const ev_sparse *K);
+void ev_hessian_map_free(ev_hessian_map *map); /* NULL is a no-op */
+
 /* Hessian of the model at positions pos[nv][2] (and height h): K (pattern of
  * ev_hessian_pattern(t)) is overwritten with the vertex block; when hcol
  * [nv][2] is not NULL it receives d2W/dpos dh and *hh d2W/dh2. vae NULL
- * selects the projected model with proj. */
+ * selects the projected model with proj. map (from ev_hessian_map_alloc(t,
+ * K), or NULL to search K's pattern for every entry) gives the same values. */
 void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
-                     const double *pos, double h, ev_sparse *K, double *hcol, double *hh);
+                     const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
+                     double *hh);
 
 #endif

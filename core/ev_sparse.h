@@ -35,6 +35,12 @@ void ev_sparse_zero(ev_sparse *s);
 /* Entry (i, j) (and so (j, i)) += v, i and j unknowns in 0..m-1. Returns 0,
  * or -1 when (i, j) is not in the pattern. */
 int ev_sparse_add(ev_sparse *s, int i, int j, double v);
+/* Position of entry (i, j) in the value array (ev_sparse_values), or -1 when
+ * it is not in the pattern: for callers that add to the same entries many
+ * times (a Hessian assembled at every Newton step). */
+int ev_sparse_index(const ev_sparse *s, int i, int j);
+/* The value array [ev_sparse_nnz(s)] (owned by s). */
+double *ev_sparse_values(ev_sparse *s);
 /* Value of entry (i, j) (0 outside the pattern). */
 double ev_sparse_get(const ev_sparse *s, int i, int j);
 /* y[m] = A x[m] (without any shift). */

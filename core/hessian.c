@@ -69,13 +69,58 @@ nomem:
     return NULL;
 }
 
+struct ev_hessian_map {
+    size_t *start; /* [nc + 1] first position of cell c in idx */
+    int *idx;      /* value positions, cell by cell */
+};
+
+ev_hessian_map *ev_hessian_map_alloc(const ev_tissue *t, const ev_sparse *K)
+{
+    ev_hessian_map *map = calloc(1, sizeof *map);
+    if (!map || !(map->start = malloc(((size_t)t->nc + 1) * sizeof *map->start))) goto nomem;
+    map->start[0] = 0;
+    for (int c = 0; c < t->nc; c++) {
+        size_t m = 2 * (size_t)t->cell_n[c];
+        map->start[c + 1] = map->start[c] + m * (m + 1) / 2;
+    }
+    if (!(map->idx = malloc((map->start[t->nc] + 1) * sizeof *map->idx))) goto nomem;
+    for (int c = 0; c < t->nc; c++) {
+        const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES, m = 2 * t->cell_n[c];
+        int *q = map->idx + map->start[c];
+        for (int i = 0; i < m; i++)
+            for (int k = i; k < m; k++) {
+                *q = ev_sparse_index(K, 2 * cv[i / 2] + i % 2, 2 * cv[k / 2] + k % 2);
+                if (*q++ < 0) {
+                    ev_hessian_map_free(map);
+                    ev_error_set(EV_EINVAL, "cell %d is not in the Hessian pattern", c);
+                    return NULL;
+                }
+            }
+    }
+    return map;
+nomem:
+    ev_hessian_map_free(map);
+    ev_error_set(EV_ENOMEM, "out of memory mapping the Hessian of %d cells", t->nc);
+    return NULL;
+}
+
+void ev_hessian_map_free(ev_hessian_map *map)
+{
+    if (!map) return;
+    free(map->start);
+    free(map->idx);
+    free(map);
+}
+
 void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
-                     const double *pos, double h, ev_sparse *K, double *hcol, double *hh)
+                     const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
+                     double *hh)
 {
     enum { M = 2 * EV_MAX_SIDES };
     double a[M], b[M], gA[M], gP[M];
     double H[M * M]; /* upper triangle of the cell block, row-major [m][m] */
     ev_sparse_zero(K);
+    double *Kx = ev_sparse_values(K);
     if (hcol) memset(hcol, 0, (size_t)t->nv * 2 * sizeof *hcol);
     double dhh = 0.0;
     for (int c = 0; c < t->nc; c++) {
@@ -119,9 +164,13 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
                     else H[col * m + r] -= Mb[p][q];
                 }
         }
+        const int *q = map ? map->idx + map->start[c] : NULL;
         for (int i = 0; i < m; i++) {
             int gi = 2 * cv[i / 2] + i % 2;
-            for (int k = i; k < m; k++) ev_sparse_add(K, gi, 2 * cv[k / 2] + k % 2, H[i * m + k]);
+            if (q)
+                for (int k = i; k < m; k++) Kx[*q++] += H[i * m + k];
+            else
+                for (int k = i; k < m; k++) ev_sparse_add(K, gi, 2 * cv[k / 2] + k % 2, H[i * m + k]);
             if (hcol) hcol[gi] += d.Ah * gA[i] + d.Ph * gP[i];
         }
         dhh += d.hh;

@@ -25,6 +25,7 @@ struct ev_newton {
     double floor;   /* EV_NEWTON_MU_FLOOR * max|diag| of the last Hessian */
     double fmu;     /* damping of the current factor */
     int have_factor, refresh;
+    int zcur;       /* z1 .. zk belong to the current factor (they do not depend on g) */
     ev_newton_admissible adm; /* NULL: every trial is evaluated */
 };
 
@@ -85,6 +86,7 @@ static int admissible(const ev_newton *w, const double *x, const double *xt, voi
 }
 
 /* Solve the bordered system with K + mu I factored: p = -(H + mu I)^-1 g.
+ * The solves zj = (K + mu I)^-1 B_j are made once per factor (w->zcur).
  * EV_ENOCONV when the Schur complement is not positive definite. */
 static int bordered_solve(ev_newton *w, double mu, const double *g)
 {
@@ -97,9 +99,9 @@ static int bordered_solve(ev_newton *w, double mu, const double *g)
         return EV_OK;
     }
     double S[KMAX * KMAX], r[KMAX];
+    for (size_t a = 0; a < k && !w->zcur; a++) ev_sparse_solve(w->K, w->B + a * m, w->z + (a + 1) * m);
+    w->zcur = 1;
     for (size_t a = 0; a < k; a++) {
-        double *za = w->z + (a + 1) * m;
-        ev_sparse_solve(w->K, w->B + a * m, za);
         double ra = -g[m + a];
         for (size_t i = 0; i < m; i++) ra -= w->B[a * m + i] * z0[i];
         r[a] = ra;
@@ -289,6 +291,7 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
                 assembled = 1;
             }
             w->have_factor = 0;
+            w->zcur = 0; /* the solves with B belong to the old factor */
             if (ev_sparse_factor(w->K, mu) || bordered_solve(w, mu, g)) {
                 indefinite = 1;
                 mu *= 10.0;

@@ -28,6 +28,7 @@ struct ev_relax {
     ev_prism_ws *ws;     /* edge workspace of the closed-form energies */
     int nrelax;          /* relaxations done (perturb_once) */
     ev_sparse *K;        /* newton: the vertex Hessian */
+    ev_hessian_map *hmap;/* newton: where each cell's block goes in K */
     int disp;            /* positions are unknowns as displacements from ref (see pack) */
     double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
     double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
@@ -61,7 +62,7 @@ static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, v
     (void)B;
     (void)D;
     ev_projected_params pp = {r->p.kA, r->p0};
-    ev_hessian_eval(r->t, NULL, &pp, positions_of(r, x), 0.0, K, NULL, NULL);
+    ev_hessian_eval(r->t, NULL, &pp, positions_of(r, x), 0.0, K, r->hmap, NULL, NULL);
     return EV_OK;
 }
 
@@ -69,7 +70,7 @@ static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *p
 {
     ev_relax *r = params;
     double h = x[r->ih] / r->sq, hh;
-    ev_hessian_eval(r->t, &r->p.vae, NULL, positions_of(r, x), h, K, B, &hh);
+    ev_hessian_eval(r->t, &r->p.vae, NULL, positions_of(r, x), h, K, r->hmap, B, &hh);
     for (size_t i = 0; i < r->ih; i++) B[i] /= r->sq;
     D[0] = hh / (r->sq * r->sq);
     return EV_OK;
@@ -232,7 +233,8 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
             goto fail;
         }
         r->K = ev_hessian_pattern(r->t);
-        if (!r->K || ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
+        if (r->K) r->hmap = ev_hessian_map_alloc(r->t, r->K);
+        if (!r->K || !r->hmap || ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
             ev_minimize_set_admissible(r->min, side_check))
             goto fail;
     }
@@ -268,6 +270,7 @@ void ev_relax_free(ev_relax *r)
     if (r->rng) gsl_rng_free(r->rng);
     ev_prism_ws_free(r->ws);
     ev_sparse_free(r->K);
+    ev_hessian_map_free(r->hmap);
     free(r);
 }
 

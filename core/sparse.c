@@ -124,7 +124,7 @@ static int find(const ev_sparse *s, int i, int j)
     return -1;
 }
 
-static int slot(const ev_sparse *s, int i, int j)
+int ev_sparse_index(const ev_sparse *s, int i, int j)
 {
     if (i < 0 || j < 0 || i >= s->m || j >= s->m) return -1;
     int pi = s->iperm[i], pj = s->iperm[j];
@@ -133,15 +133,17 @@ static int slot(const ev_sparse *s, int i, int j)
 
 int ev_sparse_add(ev_sparse *s, int i, int j, double v)
 {
-    int p = slot(s, i, j);
+    int p = ev_sparse_index(s, i, j);
     if (p < 0) return -1;
     s->Ax[p] += v;
     return 0;
 }
 
+double *ev_sparse_values(ev_sparse *s) { return s->Ax; }
+
 double ev_sparse_get(const ev_sparse *s, int i, int j)
 {
-    int p = slot(s, i, j);
+    int p = ev_sparse_index(s, i, j);
     return p < 0 ? 0.0 : s->Ax[p];
 }
 

@@ -206,32 +206,76 @@ int ev_sparse_factor_numeric(ev_sparse *s, double shift, double delta, int *nmod
     return EV_OK;
 }
 
-void ev_sparse_solve(ev_sparse *s, const double *b, double *x)
+/* The triangular solves with the supernodal factor, in place on y [m] (the
+ * permuted right-hand side), t [maxnr + 8] scratch. Each supernode works on
+ * dense pieces: its w x w diagonal block (a dense triangular solve on the
+ * contiguous y[f .. f+w)) and its nr - w rows below, whose update
+ * (forward: y[R[i]] -= sum_j X[i,j] y_j, one sum per row accumulated over j
+ * in order; backward: y_j -= sum_i X[i,j] y[R[i]], gathered, four partial
+ * sums i mod 4 added as (s0 + s1) + (s2 + s3) + tail) is a dense
+ * matrix-vector product. The order of every sum is fixed by this code, so the
+ * AVX2 and portable builds give the same bits. */
+static inline __attribute__((always_inline)) void solve_body(const ev_sparse *s, double *y, double *t)
 {
-    const int m = s->m, ns = s->ns;
-    double *y = s->w;
-    for (int k = 0; k < m; k++) y[k] = b[s->perm[k]];
+    const int ns = s->ns;
     for (int S = 0; S < ns; S++) { /* L y = Pb */
-        const int f = s->sfirst[S], w = s->sfirst[S + 1] - f, nr = s->rowp[S + 1] - s->rowp[S];
-        const int *R = s->rows + s->rowp[S];
+        const int f = s->sfirst[S], w = s->sfirst[S + 1] - f, nr = s->rowp[S + 1] - s->rowp[S], nb = nr - w;
+        const int *R = s->rows + s->rowp[S] + w;
         const double *X = s->Lx + s->lxp[S];
+        double *yS = y + f;
         for (int j = 0; j < w; j++) {
             const double *xj = X + (size_t)j * nr;
-            double yj = y[f + j] / xj[j];
-            y[f + j] = yj;
-            for (int i = j + 1; i < nr; i++) y[R[i]] -= xj[i] * yj;
+            const double yj = yS[j] / xj[j];
+            yS[j] = yj;
+            for (int i = j + 1; i < w; i++) yS[i] -= xj[i] * yj;
         }
+        if (nb <= 0) continue;
+        memset(t, 0, (size_t)nb * sizeof *t);
+        for (int j = 0; j < w; j++) {
+            const double *xb = X + (size_t)j * nr + w;
+            const double yj = yS[j];
+            int i = 0;
+            for (; i + 4 <= nb; i += 4) ST4(t + i, LD4(t + i) + LD4(xb + i) * yj);
+            for (; i < nb; i++) t[i] += xb[i] * yj;
+        }
+        for (int i = 0; i < nb; i++) y[R[i]] -= t[i];
     }
     for (int S = ns - 1; S >= 0; S--) { /* L^T z = y */
-        const int f = s->sfirst[S], w = s->sfirst[S + 1] - f, nr = s->rowp[S + 1] - s->rowp[S];
-        const int *R = s->rows + s->rowp[S];
+        const int f = s->sfirst[S], w = s->sfirst[S + 1] - f, nr = s->rowp[S + 1] - s->rowp[S], nb = nr - w;
+        const int *R = s->rows + s->rowp[S] + w;
         const double *X = s->Lx + s->lxp[S];
+        double *yS = y + f;
+        for (int i = 0; i < nb; i++) t[i] = y[R[i]];
         for (int j = w - 1; j >= 0; j--) {
-            const double *xj = X + (size_t)j * nr;
-            double yj = y[f + j];
-            for (int i = j + 1; i < nr; i++) yj -= xj[i] * y[R[i]];
-            y[f + j] = yj / xj[j];
+            const double *xj = X + (size_t)j * nr, *xb = xj + w;
+            ev_v4d acc = {0};
+            int i = 0;
+            for (; i + 4 <= nb; i += 4) acc += LD4(xb + i) * LD4(t + i);
+            double tail = 0.0;
+            for (; i < nb; i++) tail += xb[i] * t[i];
+            double yj = yS[j] - ((acc[0] + acc[1]) + (acc[2] + acc[3]) + tail);
+            for (int q = j + 1; q < w; q++) yj -= xj[q] * yS[q];
+            yS[j] = yj / xj[j];
         }
     }
+}
+
+static void solve_generic(const ev_sparse *s, double *y, double *t) { solve_body(s, y, t); }
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+__attribute__((target("avx2"))) static void solve_avx2(const ev_sparse *s, double *y, double *t)
+{
+    solve_body(s, y, t);
+}
+#else
+#define solve_avx2 solve_generic
+#endif
+
+void ev_sparse_solve(ev_sparse *s, const double *b, double *x)
+{
+    const int m = s->m;
+    double *y = s->w;
+    for (int k = 0; k < m; k++) y[k] = b[s->perm[k]];
+    if (s->avx2) solve_avx2(s, y, s->C);
+    else solve_generic(s, y, s->C);
     for (int k = 0; k < m; k++) x[s->perm[k]] = y[k];
 }

@@ -105,7 +105,7 @@ int main(int argc, char **argv)
     }
     const int m = ev_sparse_order(K);
     ev_projected_params pp = {.kA = 100, .p0 = 3.9};
-    ev_hessian_eval(t, NULL, &pp, t->pos, 0.0, K, NULL, NULL);
+    ev_hessian_eval(t, NULL, &pp, t->pos, 0.0, K, NULL, NULL, NULL);
     double dmax = 0;
     for (int i = 0; i < m; i++) dmax = fmax(dmax, fabs(ev_sparse_get(K, i, i)));
     printf("sample %s: %d cells, order %d, nnz(A) %zu, nnz(L) %zu, flops %.4g, analysis %.2f ms, max|diag| %.4g\n",

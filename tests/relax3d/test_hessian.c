@@ -247,7 +247,22 @@ static void test_fd(const char *name, const ev_tissue *t, const ev_vae_params *v
     const int m = 2 * t->nv, nu = m + (vp ? 1 : 0);
     ev_sparse *K = ev_hessian_pattern(t);
     double *hcol = calloc(m, sizeof *hcol), hh = 0;
-    ev_hessian_eval(t, vp, pp, t->pos, h, K, vp ? hcol : NULL, vp ? &hh : NULL);
+    ev_hessian_eval(t, vp, pp, t->pos, h, K, NULL, vp ? hcol : NULL, vp ? &hh : NULL);
+    { /* the cell map gives the same values as the searched assembly, bit for bit */
+        ev_sparse *K2 = ev_hessian_pattern(t);
+        ev_hessian_map *map = K2 ? ev_hessian_map_alloc(t, K2) : NULL;
+        CHECK(map != NULL, "%s: Hessian map", name);
+        if (map) {
+            ev_hessian_eval(t, vp, pp, t->pos, h, K2, map, NULL, NULL);
+            const size_t nz = ev_sparse_nnz(K);
+            size_t ndiff = 0;
+            for (size_t q = 0; q < nz; q++) ndiff += ev_sparse_values(K)[q] != ev_sparse_values(K2)[q];
+            CHECK(ndiff == 0 && nz == ev_sparse_nnz(K2), "%s: mapped assembly differs in %zu of %zu entries", name,
+                  ndiff, nz);
+        }
+        ev_hessian_map_free(map);
+        ev_sparse_free(K2);
+    }
     double *x = malloc(m * sizeof *x), *gp = malloc(m * sizeof *gp), *gm = malloc(m * sizeof *gm);
     double scale = 0, maxerr = 0;
     for (int i = 0; i < m; i++) scale = fmax(scale, fabs(ev_sparse_get(K, i, i)));
