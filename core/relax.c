@@ -29,6 +29,7 @@ struct ev_relax {
     int nrelax;          /* relaxations done (perturb_once) */
     ev_sparse *K;        /* newton: the vertex Hessian */
     ev_hessian_map *hmap;/* newton: where each cell's block goes in K */
+    double *dir0;        /* newton: [ne][2] unit apical side directions of the input tissue */
     int disp;            /* positions are unknowns as displacements from ref (see pack) */
     double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
     double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
@@ -82,8 +83,14 @@ static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *p
  * is not differentiable there, and no force vanishes): without the check a
  * long damped Newton step near a crossing could jump into it, and the state
  * then stayed at max force ~0.06 (measured on the d0.437 sample, 3D xi
- * sweep, xi = 1.27, shortest side 1e-10 sqrt(A)). Positions are
- * displacements (r->disp) in every run Newton supports. */
+ * sweep, xi = 1.27, shortest side 1e-10 sqrt(A)). A side already collapsed
+ * (shorter than EV_RELAX_COLLAPSED sqrt(A)) has no direction left to
+ * compare with: it may stay collapsed, or open along its direction in the
+ * input tissue (the orientation that keeps the cells' order around the
+ * vertex; the opposite would fold the two cells over each other). Without
+ * this a state that ended collapsed froze every later state of its sweep
+ * (each stalled after one iteration: no step passed the check). Positions
+ * are displacements (r->disp) in every run Newton supports. */
 #define EV_RELAX_SIDE_SHRINK 0.25
 
 /* The box in whose frame the position unknowns live (the free box: the
@@ -110,11 +117,16 @@ static int side_check(const double *x, const double *xt, void *params)
 {
     const ev_relax *r = params;
     const double *box = unknowns_box(r);
+    const double tiny2 = EV_RELAX_COLLAPSED * EV_RELAX_COLLAPSED * box[0] * box[1] / r->t->nc;
     for (int e = 0; e < r->t->ne; e++) {
         double d[2], dt[2];
         side_vector(r, x, box, e, d);
         side_vector(r, xt, box, e, dt);
         double l2 = d[0] * d[0] + d[1] * d[1], t2 = dt[0] * dt[0] + dt[1] * dt[1];
+        if (l2 < tiny2) { /* collapsed: it may stay so, or open along its direction in the input tissue */
+            if (t2 >= tiny2 && !(dt[0] * r->dir0[2 * e] + dt[1] * r->dir0[2 * e + 1] > 0.0)) return 0;
+            continue;
+        }
         if (!(d[0] * dt[0] + d[1] * dt[1] > 0.0) || t2 < EV_RELAX_SIDE_SHRINK * EV_RELAX_SIDE_SHRINK * l2) return 0;
     }
     return 1;
@@ -234,6 +246,16 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
         }
         r->K = ev_hessian_pattern(r->t);
         if (r->K) r->hmap = ev_hessian_map_alloc(r->t, r->K);
+        r->dir0 = malloc(((size_t)r->t->ne + 1) * 2 * sizeof *r->dir0);
+        if (!r->dir0) {
+            ev_error_set(EV_ENOMEM, "out of memory");
+            goto fail;
+        }
+        for (int e = 0; e < r->t->ne; e++) {
+            double l = ev_edge_vector(r->t, e, r->t->pos, r->dir0 + 2 * e);
+            r->dir0[2 * e] /= l > 0 ? l : 1.0;
+            r->dir0[2 * e + 1] /= l > 0 ? l : 1.0;
+        }
         if (!r->K || !r->hmap || ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
             ev_minimize_set_admissible(r->min, side_check))
             goto fail;
@@ -271,6 +293,7 @@ void ev_relax_free(ev_relax *r)
     ev_prism_ws_free(r->ws);
     ev_sparse_free(r->K);
     ev_hessian_map_free(r->hmap);
+    free(r->dir0);
     free(r);
 }
 

@@ -81,10 +81,14 @@ cmp -s "$T/a.h5" "$T/b.h5" && ok "same inputs, same bytes" || bad "output differ
 # a side that the energy drives to zero length (fixed topology: a cusp) stops the run early: the
 # d0.493 reference sample at xi 2.12, S0 6.35 (measured: FIRE stops there too, after ~9e4 iterations)
 S=${EPIVAE_SOURCE:?}/data/tissue_d0.493.h5
-"$R" "$S" --model projected --S0 6.35 --gamma 0 --xi 2.12 --perturb 0.001 --seed 1 --minimizer newton \
+# and the sweep goes on: the next state (xi 1.96) may open the side again and converges (before,
+# no Newton step passed the step check of a zero-length side and every later state stalled)
+"$R" "$S" --model projected --S0 6.35 --gamma 0 --xi-sweep 2.12:1.96:2 --perturb 0.001 --seed 1 --minimizer newton \
     -o "$T/cusp.h5" --quiet 2> "$T/se"; rc=$?
-[ $rc -eq 0 ] && grep -q "NOT converged: a side collapsed to zero length" "$T/se" && ok "collapsed side stops the run" \
+[ $rc -eq 0 ] && grep -q "xi = 2.12 NOT converged: a side collapsed to zero length" "$T/se" && ok "collapsed side stops the run" \
     || bad "collapsed side: rc $rc $(cat "$T/se")"
+[ $rc -eq 0 ] && [ "$(grep -c "NOT converged" "$T/se")" -eq 1 ] && ok "the state after a collapsed one converges" \
+    || bad "after a collapsed side: $(cat "$T/se")"
 
 PY=/usr/bin/python3
 if [ -x $PY ] && $PY -c "import h5py" 2>/dev/null; then
@@ -137,6 +141,7 @@ cap = h5py.File(T + "/cap.h5", "r")["sweep"]
 check(cap["converged"][0] == 0 and cap["iterations"][0] == 3, "capped state: converged = 0, iterations = 3")
 cu = h5py.File(T + "/cusp.h5", "r")["sweep"]
 check(cu["converged"][0] == 0 and 100 <= cu["iterations"][0] < 2000, "collapsed side: converged = 0, stopped before the cap")
+check(cu["converged"][1] == 1 and cu["max_force"][1] <= 1e-12, "the state after the collapsed one converged")
 sys.exit(1 if bad else 0)
 PYEOF
 else
