@@ -34,7 +34,7 @@ run() { # label, args...
     /usr/bin/time -f "%e %U" -o "$T/time" "$R" "$S" "$@" -o "$T/out.h5" --quiet 2> "$T/err" > /dev/null
     rc=$?
     nwarn=$(grep -c "NOT converged" "$T/err")
-    set -- $(cat "$T/time")
+    set -- $(tail -n 1 "$T/time") # (a first line "Command exited with non-zero status N" when rc != 0)
     its=$(/usr/bin/python3 -c "import h5py; s=h5py.File('$T/out.h5')['sweep']; print(int(s['iterations'][:].sum()), len(s['iterations']), int(s['converged'][:].sum()), '%.2g' % s['max_force'][:].max())" 2>/dev/null)
     printf "%-34s rc=%d wall %7.2f s cpu %7.2f s  [iterations states converged max_force] %s  warnings %s\n" \
         "$label" "$rc" "$1" "$2" "$its" "$nwarn"
