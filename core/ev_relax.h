@@ -107,7 +107,9 @@ int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row);
 typedef void (*ev_relax_report)(void *ctx, const ev_sweep_row *row, int stalled, int done, int total);
 
 /* Quasistatic sweep over values[n] (each state starts from the previous
- * relaxed one), rows appended to out. With refine_tol > 0 each pair of
+ * relaxed one; after a state stopped with a collapsed side, which has no
+ * force balance, the next starts from the last state that did not end so, if
+ * any, without the secant predictor), rows appended to out. With refine_tol > 0 each pair of
  * neighbours classified differently (ev_relax_compatible) is bisected,
  * continuing from the neighbour earlier in sweep order, until the crossing is
  * bracketed within refine_tol; those rows have refined = 1. Finally the rows

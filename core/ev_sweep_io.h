@@ -5,6 +5,7 @@
  * memory and written in one go. Layout under /sweep (n rows, nc cells, nv
  * vertices):
  *   control, xi, p0, energy, w, mean_p, height, max_force, xi_measured  float64[n]
+ *   start_control float64[n] (optional when read: NAN where absent)
  *   box float64[n,2]; converged, refined int32[n]; iterations int64[n]
  *   cell_p, cell_area, cell_volume float64[n,nc]; position float64[n,nv,2]
  *   asymmetric runs also: position_basal float64[n,nv,2],
@@ -37,6 +38,7 @@ typedef struct ev_sweep_row {
     double xi_measured; /* sqrt(box area/N)/h */
     int converged;      /* 1: max_force <= ftol within max-steps */
     int refined;        /* 1: added by --refine bisection */
+    double start_control; /* control value of the relaxed state this one started from (NAN: the input tissue) */
     long iterations;    /* minimizer iterations of this step */
     double *cell_p;     /* [nc] P_k / sqrt(box area/N) (apical) */
     double *cell_area;  /* [nc] apical in-plane area A_k */

@@ -34,6 +34,7 @@ struct ev_relax {
     double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
     double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
     int collapse_strikes;/* consecutive monitor checks with a collapsed side */
+    double cur_control;  /* control value of the relaxed state held (NAN: the input tissue) */
 };
 
 static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
@@ -181,6 +182,7 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
         return NULL;
     }
     r->p = *p;
+    r->cur_control = NAN;
     r->t = ev_tissue_copy(input);
     if (!r->t) goto fail;
     if (!r->t->edge_v && ev_tissue_build_edges(r->t)) goto fail;
@@ -527,6 +529,7 @@ int ev_relax_restore(ev_relax *r, const ev_sweep_row *row)
     if (t->pos_basal && row->position_basal)
         memcpy(t->pos_basal, row->position_basal, (size_t)t->nv * 2 * sizeof(double));
     if (r->p.model == EV_MODEL_VAE) t->height = row->height;
+    r->cur_control = row->control;
     return EV_OK;
 }
 
@@ -570,6 +573,7 @@ static void predict(ev_relax *r, const ev_sweep_row *a, const ev_sweep_row *b, d
 static int step(ev_relax *r, int control, double value, int refined, ev_sweep *out, int *stalled,
                 const ev_sweep_row *prev_a, const ev_sweep_row *prev_b)
 {
+    const double from = r->cur_control;
     int st = ev_relax_set_control(r, control, value);
     if (st) return st;
     if (prev_a && prev_b && r->p.predictor == EV_PREDICT_SECANT && !r->p.free_box &&
@@ -588,6 +592,8 @@ static int step(ev_relax *r, int control, double value, int refined, ev_sweep *o
     row->max_force = fmax;
     row->iterations = it;
     row->refined = refined;
+    row->start_control = from;
+    r->cur_control = value;
     return ev_relax_observe(r, control, value, row);
 }
 
@@ -597,10 +603,19 @@ int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double
     int st, stalled = 0, done = 0;
     int base = out->n;
     int dir = (n > 1 && values[n - 1] < values[0]) ? -1 : 1;
+    int good = -1, restarted = 0; /* the last row that did not end with a collapsed side */
     for (int i = 0; i < n; i++) {
-        const ev_sweep_row *pa = i >= 2 ? &out->rows[out->n - 2] : NULL, *pb = i >= 2 ? &out->rows[out->n - 1] : NULL;
+        const ev_sweep_row *pa = i >= 2 && !restarted ? &out->rows[out->n - 2] : NULL;
+        const ev_sweep_row *pb = i >= 2 && !restarted ? &out->rows[out->n - 1] : NULL;
         if ((st = step(r, control, values[i], 0, out, &stalled, pa, pb))) return st;
         if (report) report(ctx, &out->rows[out->n - 1], stalled, ++done, n);
+        /* a collapsed state has no force balance: the next one starts from the last state that had */
+        restarted = 0;
+        if (stalled != EV_MIN_MONITORED) good = out->n - 1;
+        else if (good >= 0 && i + 1 < n) {
+            if ((st = ev_relax_restore(r, &out->rows[good]))) return st;
+            restarted = 1;
+        }
     }
     if (refine_tol > 0) {
         for (int i = base; i + 1 < base + n; i++) {

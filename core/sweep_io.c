@@ -54,6 +54,7 @@ ev_sweep_row *ev_sweep_append(ev_sweep *s)
     }
     ev_sweep_row *r = &s->rows[s->n];
     memset(r, 0, sizeof *r);
+    r->start_control = NAN;
     size_t nc = (size_t)s->nc + 1, nv2 = (size_t)s->nv * 2 + 1;
     r->cell_p = calloc(nc, sizeof(double));
     r->cell_area = calloc(nc, sizeof(double));
@@ -142,6 +143,8 @@ int ev_sweep_write(hid_t loc, const ev_sweep *s)
         buf[2 * i + 1] = s->rows[i].box[1];
     }
     if ((st = ev_h5_write_double(loc, "sweep/box", 2, d2, buf))) goto done;
+    for (size_t i = 0; i < n; i++) buf[i] = s->rows[i].start_control;
+    if ((st = ev_h5_write_double(loc, "sweep/start_control", 1, d1, buf))) goto done;
     for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].converged;
     if ((st = ev_h5_write_int32(loc, "sweep/converged", 1, d1, ib))) goto done;
     for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].refined;
@@ -227,6 +230,13 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
     col = NULL;
     SCALARS(R1)
 #undef R1
+    if (ev_h5_exists(file, "sweep/start_control")) { /* files before version 0.2.1 lack it */
+        if ((st = read_shaped(file, "sweep/start_control", 1, d1, &col))) goto fail;
+        for (hsize_t i = 0; i < n; i++) s->rows[i].start_control = col[i];
+        free(col);
+        col = NULL;
+    } else
+        for (hsize_t i = 0; i < n; i++) s->rows[i].start_control = NAN;
     if ((st = read_shaped(file, "sweep/box", 2, d2, &col))) goto fail;
     for (hsize_t i = 0; i < n; i++) {
         s->rows[i].box[0] = col[2 * i];

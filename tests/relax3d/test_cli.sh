@@ -89,6 +89,11 @@ S=${EPIVAE_SOURCE:?}/data/tissue_d0.493.h5
     || bad "collapsed side: rc $rc $(cat "$T/se")"
 [ $rc -eq 0 ] && [ "$(grep -c "NOT converged" "$T/se")" -eq 1 ] && ok "the state after a collapsed one converges" \
     || bad "after a collapsed side: $(cat "$T/se")"
+# a collapsed state has no force balance: the state after it starts from the last one that had
+"$R" "$S" --model projected --S0 6.35 --gamma 0 --xi-sweep 2.04:2.2:3 --minimizer newton -o "$T/restart.h5" \
+    --quiet 2> "$T/se"; rc=$?
+[ $rc -eq 0 ] && grep -q "xi = 2.12 NOT converged: a side collapsed" "$T/se" && ok "restart sweep: xi 2.12 collapses" \
+    || bad "restart sweep: rc $rc $(cat "$T/se")"
 
 PY=/usr/bin/python3
 if [ -x $PY ] && $PY -c "import h5py" 2>/dev/null; then
@@ -142,6 +147,11 @@ check(cap["converged"][0] == 0 and cap["iterations"][0] == 3, "capped state: con
 cu = h5py.File(T + "/cusp.h5", "r")["sweep"]
 check(cu["converged"][0] == 0 and 100 <= cu["iterations"][0] < 2000, "collapsed side: converged = 0, stopped before the cap")
 check(cu["converged"][1] == 1 and cu["max_force"][1] <= 1e-12, "the state after the collapsed one converged")
+check(np.isnan(cu["start_control"][0]) and cu["start_control"][1] == 2.12, "start_control: input, then the collapsed state (no earlier one)")
+rs = h5py.File(T + "/restart.h5", "r")["sweep"]
+sc = rs["start_control"][:]
+check(rs["converged"][0] == 1 and np.isnan(sc[0]) and sc[1] == rs["control"][0] and sc[2] == rs["control"][0],
+      "after the collapsed xi 2.12 the next state starts from xi 2.04: start_control %s" % sc)
 sys.exit(1 if bad else 0)
 PYEOF
 else
