@@ -18,7 +18,11 @@
  * -- and across relaxations, e.g. the states of a quasistatic sweep, whose
  * Hessians change little -- as long as every accepted step reduces the max
  * force by the factor EV_NEWTON_REUSE or more; otherwise, or when a step with
- * the old factor is rejected, the Hessian is evaluated and factored afresh. Vertices move at most max_move
+ * the old factor is rejected, the Hessian is evaluated and factored afresh.
+ * A reused factor M = H_old + mu I is the initial inverse Hessian of an
+ * L-BFGS two-loop recursion over the (up to 5) accepted steps since it was
+ * made (pairs without positive curvature s.y are skipped), which corrects
+ * the chord steps for the change of the Hessian along the way. Vertices move at most max_move
  * per step, collective unknowns at most max_move * sqrt(npair) (they are
  * extensive: ev_relax scales the height by sqrt(nv)). */
 #ifndef EV_NEWTON_H
