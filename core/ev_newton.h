@@ -22,7 +22,10 @@
  * A reused factor M = H_old + mu I is the initial inverse Hessian of an
  * L-BFGS two-loop recursion over the (up to 5) accepted steps since it was
  * made (pairs without positive curvature s.y are skipped), which corrects
- * the chord steps for the change of the Hessian along the way. Vertices move at most max_move
+ * the chord steps for the change of the Hessian along the way. The pairs,
+ * like the factor, are kept across relaxations (dropping them at every
+ * ev_newton_reset measured slower: 95.5 vs 84.7 s CPU for the 3D benchmark
+ * sweep of docs/relax3d.md). Vertices move at most max_move
  * per step, collective unknowns at most max_move * sqrt(npair) (they are
  * extensive: ev_relax scales the height by sqrt(nv)). */
 #ifndef EV_NEWTON_H
