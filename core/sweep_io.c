@@ -143,8 +143,7 @@ int ev_sweep_write(hid_t loc, const ev_sweep *s)
         buf[2 * i + 1] = s->rows[i].box[1];
     }
     if ((st = ev_h5_write_double(loc, "sweep/box", 2, d2, buf))) goto done;
-    for (size_t i = 0; i < n; i++) buf[i] = s->rows[i].start_control;
-    if ((st = ev_h5_write_double(loc, "sweep/start_control", 1, d1, buf))) goto done;
+    if ((st = write_scalar(loc, "sweep/start_control", s, offsetof(ev_sweep_row, start_control), buf))) goto done;
     for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].converged;
     if ((st = ev_h5_write_int32(loc, "sweep/converged", 1, d1, ib))) goto done;
     for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].refined;
@@ -235,8 +234,7 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
         for (hsize_t i = 0; i < n; i++) s->rows[i].start_control = col[i];
         free(col);
         col = NULL;
-    } else
-        for (hsize_t i = 0; i < n; i++) s->rows[i].start_control = NAN;
+    } /* else NAN, as ev_sweep_append leaves it */
     if ((st = read_shaped(file, "sweep/box", 2, d2, &col))) goto fail;
     for (hsize_t i = 0; i < n; i++) {
         s->rows[i].box[0] = col[2 * i];
