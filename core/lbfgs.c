@@ -2,6 +2,7 @@
 #include "ev_lbfgs.h"
 
 #include "ev_error.h"
+#include "qn_pairs.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -13,11 +14,7 @@
 
 struct ev_lbfgs {
     size_t n, npair;
-    int memory;      /* pairs kept */
-    int count, head; /* pairs stored; index of the oldest */
-    double *s, *y;   /* [memory][n] steps and gradient changes */
-    double *rho;     /* [memory] 1 / (y.s) */
-    double *alpha;   /* [memory] two-loop scratch */
+    ev_qn qn;        /* the last `memory` curvature pairs */
     double *d;       /* [n] search direction */
     double *xt, *gt; /* [n] trial point and its gradient */
     double *xb, *gb; /* [n] best point of a failed search */
@@ -34,17 +31,13 @@ ev_lbfgs *ev_lbfgs_alloc(size_t n, size_t npair, int memory)
     if (!w) goto fail;
     w->n = n;
     w->npair = npair;
-    w->memory = memory;
-    w->s = malloc((size_t)memory * n * sizeof *w->s);
-    w->y = malloc((size_t)memory * n * sizeof *w->y);
-    w->rho = malloc((size_t)memory * sizeof *w->rho);
-    w->alpha = malloc((size_t)memory * sizeof *w->alpha);
+    int qst = ev_qn_init(&w->qn, n, memory);
     w->d = malloc(n * sizeof *w->d);
     w->xt = malloc(n * sizeof *w->xt);
     w->gt = malloc(n * sizeof *w->gt);
     w->xb = malloc(n * sizeof *w->xb);
     w->gb = malloc(n * sizeof *w->gb);
-    if (!w->s || !w->y || !w->rho || !w->alpha || !w->d || !w->xt || !w->gt || !w->xb || !w->gb) goto fail;
+    if (qst || !w->d || !w->xt || !w->gt || !w->xb || !w->gb) goto fail;
     return w;
 fail:
     ev_lbfgs_free(w);
@@ -55,10 +48,7 @@ fail:
 void ev_lbfgs_free(ev_lbfgs *w)
 {
     if (!w) return;
-    free(w->s);
-    free(w->y);
-    free(w->rho);
-    free(w->alpha);
+    ev_qn_release(&w->qn);
     free(w->d);
     free(w->xt);
     free(w->gt);
@@ -67,12 +57,9 @@ void ev_lbfgs_free(ev_lbfgs *w)
     free(w);
 }
 
-/* Drop the curvature pairs (the failure count stays). */
-static void forget(ev_lbfgs *w) { w->count = w->head = 0; }
-
 void ev_lbfgs_reset(ev_lbfgs *w)
 {
-    forget(w);
+    ev_qn_forget(&w->qn);
     w->failures = 0;
 }
 
@@ -83,58 +70,20 @@ static double dot(size_t n, const double *a, const double *b)
     return s;
 }
 
-/* d = -H g by the two-loop recursion (steepest descent without pairs). */
-static void direction(ev_lbfgs *w, const double *g)
+/* The initial inverse Hessian (s.y / y.y) I of the newest pair (none: I). */
+static int scaled_identity(double *d, void *ctx)
 {
-    const size_t n = w->n;
-    double *d = w->d;
-    for (size_t i = 0; i < n; i++) d[i] = -g[i];
-    if (w->count == 0) return;
-    for (int k = w->count - 1; k >= 0; k--) { /* newest to oldest */
-        int j = (w->head + k) % w->memory;
-        const double *s = w->s + (size_t)j * n, *y = w->y + (size_t)j * n;
-        double a = w->rho[j] * dot(n, s, d);
-        w->alpha[j] = a;
-        for (size_t i = 0; i < n; i++) d[i] -= a * y[i];
-    }
-    int jn = (w->head + w->count - 1) % w->memory;
-    const double *yn = w->y + (size_t)jn * n;
-    double gamma = 1.0 / (w->rho[jn] * dot(n, yn, yn)); /* s.y / y.y */
-    for (size_t i = 0; i < n; i++) d[i] *= gamma;
-    for (int k = 0; k < w->count; k++) { /* oldest to newest */
-        int j = (w->head + k) % w->memory;
-        const double *s = w->s + (size_t)j * n, *y = w->y + (size_t)j * n;
-        double b = w->rho[j] * dot(n, y, d);
-        for (size_t i = 0; i < n; i++) d[i] += (w->alpha[j] - b) * s[i];
-    }
+    const ev_qn *q = ctx;
+    if (q->count == 0) return EV_OK;
+    int jn = (q->head + q->count - 1) % q->memory;
+    const double *yn = q->y + (size_t)jn * q->n;
+    double gamma = 1.0 / (q->rho[jn] * dot(q->n, yn, yn)); /* s.y / y.y */
+    for (size_t i = 0; i < q->n; i++) d[i] *= gamma;
+    return EV_OK;
 }
 
-/* Store s = xt - x, y = gt - g when y.s > 0 (else keep the pairs as they are). */
-static void store_pair(ev_lbfgs *w, const double *x, const double *g)
-{
-    const size_t n = w->n;
-    double ys = 0.0, yy = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        double si = w->xt[i] - x[i], yi = w->gt[i] - g[i];
-        ys += yi * si;
-        yy += yi * yi;
-    }
-    if (!(ys > 0) || !(yy > 0) || !isfinite(ys) || !isfinite(yy)) return;
-    int j;
-    if (w->count < w->memory) {
-        j = (w->head + w->count) % w->memory;
-        w->count++;
-    } else { /* overwrite the oldest */
-        j = w->head;
-        w->head = (w->head + 1) % w->memory;
-    }
-    double *s = w->s + (size_t)j * n, *y = w->y + (size_t)j * n;
-    for (size_t i = 0; i < n; i++) {
-        s[i] = w->xt[i] - x[i];
-        y[i] = w->gt[i] - g[i];
-    }
-    w->rho[j] = 1.0 / ys;
-}
+/* w->d = -H g by the two-loop recursion (steepest descent without pairs). */
+static void direction(ev_lbfgs *w, const double *g) { ev_qn_direction(&w->qn, g, w->d, scaled_identity, &w->qn); }
 
 int ev_lbfgs_iterate(ev_lbfgs *w, ev_minimize_fdf fdf, void *params, double max_move, double *x, double *f,
                      double *g, long *nevals)
@@ -173,7 +122,7 @@ int ev_lbfgs_iterate(ev_lbfgs *w, ev_minimize_fdf fdf, void *params, double max_
             memcpy(w->gb, w->gt, n * sizeof *g);
         }
         if ((armijo || approx) && (curv || a >= amax)) {
-            store_pair(w, x, g);
+            ev_qn_store(&w->qn, x, w->xt, g, w->gt, 0.0); /* kept when y.s > 0 */
             memcpy(x, w->xt, n * sizeof *x);
             memcpy(g, w->gt, n * sizeof *g);
             *f = ft;
@@ -202,7 +151,7 @@ int ev_lbfgs_iterate(ev_lbfgs *w, ev_minimize_fdf fdf, void *params, double max_
     }
     /* No acceptable step: keep the best point if it lowered f, forget the
      * curvature, and give up after the second failure in a row. */
-    forget(w);
+    ev_qn_forget(&w->qn);
     w->failures++;
     if (have_best) {
         memcpy(x, w->xb, n * sizeof *x);

@@ -2,6 +2,7 @@
 #include "ev_newton.h"
 
 #include "ev_error.h"
+#include "qn_pairs.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -27,11 +28,8 @@ struct ev_newton {
     double fmu;     /* damping of the current factor */
     int have_factor, refresh;
     int zcur;       /* z1 .. zk belong to the current factor (they do not depend on g) */
-    /* quasi-Newton pairs of the steps taken with the current factor (chord steps use them) */
-    double *S, *Y;  /* [QN_PAIRS][n] */
-    double rho[QN_PAIRS];
-    int npair_qn, head_qn;
-    double *q;      /* [n] two-loop scratch */
+    ev_qn qn;       /* curvature pairs of the steps taken with the current factor (chord steps use them) */
+    double *q;      /* [n] scratch: the right-hand side of the chord step's factor solve */
     ev_newton_admissible adm; /* NULL: every trial is evaluated */
 };
 
@@ -58,10 +56,8 @@ ev_newton *ev_newton_alloc(size_t n, size_t npair, ev_sparse *K)
     w->g2 = calloc(n, sizeof *w->g2);
     w->v = calloc(n, sizeof *w->v);
     w->hv = calloc(n, sizeof *w->hv);
-    w->S = calloc(QN_PAIRS * n, sizeof *w->S);
-    w->Y = calloc(QN_PAIRS * n, sizeof *w->Y);
     w->q = calloc(n, sizeof *w->q);
-    if (!w->S || !w->Y || !w->q) goto nomem;
+    if (ev_qn_init(&w->qn, n, QN_PAIRS) || !w->q) goto nomem;
     if (!w->B || !w->D || !w->z || !w->p || !w->xt || !w->gt || !w->x2 || !w->g2 || !w->v || !w->hv) goto nomem;
     return w;
 nomem:
@@ -83,8 +79,7 @@ void ev_newton_free(ev_newton *w)
     free(w->g2);
     free(w->v);
     free(w->hv);
-    free(w->S);
-    free(w->Y);
+    ev_qn_release(&w->qn);
     free(w->q);
     free(w);
 }
@@ -283,53 +278,20 @@ static int negative_curvature(ev_newton *w, ev_minimize_fdf fdf, void *params, d
     return 0;
 }
 
-/* Chord direction with the kept factor M = H_old + mu I as the initial
- * inverse Hessian of an L-BFGS two-loop recursion over the pairs of the
- * steps taken since M was made: w->p = -H_qn g. EV_ENOCONV as bordered_solve. */
-static int chord_direction(ev_newton *w, const double *g)
+/* The initial inverse Hessian of the chord steps' two-loop recursion: d <-
+ * M^-1 d with the kept factor M = H_old + mu I (bordered_solve gives
+ * -M^-1 of its argument; d is w->p). */
+static int chord_h0(double *d, void *ctx)
 {
-    const size_t n = w->n;
-    const int np = w->npair_qn;
-    double alpha[QN_PAIRS];
-    memcpy(w->q, g, n * sizeof *w->q);
-    for (int k = 0; k < np; k++) {
-        int i = (w->head_qn - 1 - k + QN_PAIRS) % QN_PAIRS;
-        const double *si = w->S + (size_t)i * n, *yi = w->Y + (size_t)i * n;
-        double a = 0.0;
-        for (size_t j = 0; j < n; j++) a += si[j] * w->q[j];
-        a *= w->rho[i];
-        alpha[k] = a;
-        for (size_t j = 0; j < n; j++) w->q[j] -= a * yi[j];
-    }
-    int st = bordered_solve(w, w->fmu, w->q); /* p = -M^-1 q */
-    if (st) return st;
-    for (int k = np - 1; k >= 0; k--) {
-        int i = (w->head_qn - 1 - k + QN_PAIRS) % QN_PAIRS;
-        const double *si = w->S + (size_t)i * n, *yi = w->Y + (size_t)i * n;
-        double b = 0.0;
-        for (size_t j = 0; j < n; j++) b -= yi[j] * w->p[j]; /* y . r with r = -p */
-        b *= w->rho[i];
-        for (size_t j = 0; j < n; j++) w->p[j] -= si[j] * (alpha[k] - b);
-    }
-    return EV_OK;
+    ev_newton *w = ctx;
+    for (size_t i = 0; i < w->n; i++) w->q[i] = -d[i];
+    return bordered_solve(w, w->fmu, w->q);
 }
 
-/* Remember the accepted step x -> xn (gradients g -> gn) for the chord steps. */
-static void qn_push(ev_newton *w, const double *x, const double *xn, const double *g, const double *gn)
-{
-    const size_t n = w->n;
-    double *si = w->S + (size_t)w->head_qn * n, *yi = w->Y + (size_t)w->head_qn * n, sy = 0.0, yy = 0.0;
-    for (size_t j = 0; j < n; j++) {
-        si[j] = xn[j] - x[j];
-        yi[j] = gn[j] - g[j];
-        sy += si[j] * yi[j];
-        yy += yi[j] * yi[j];
-    }
-    if (!(sy > 1e-12 * yy)) return; /* no positive curvature along the step: not a usable pair */
-    w->rho[w->head_qn] = 1.0 / sy;
-    w->head_qn = (w->head_qn + 1) % QN_PAIRS;
-    if (w->npair_qn < QN_PAIRS) w->npair_qn++;
-}
+/* Chord direction w->p = -H g: L-BFGS over the pairs of the steps taken since
+ * the kept factor was made, the factor as the initial inverse Hessian.
+ * EV_ENOCONV as bordered_solve. */
+static int chord_direction(ev_newton *w, const double *g) { return ev_qn_direction(&w->qn, g, w->p, chord_h0, w); }
 
 int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, void *params, double max_move,
                       double *x, double *f, double *g, long *nevals)
@@ -360,7 +322,7 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
             }
             w->have_factor = 1;
             w->fmu = mu;
-            w->npair_qn = 0;
+            ev_qn_forget(&w->qn);
         } else if (chord_direction(w, g)) {
             fresh = 1;
             continue;
@@ -382,7 +344,7 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
             }
         }
         if (acc) {
-            qn_push(w, x, w->xt, g, w->gt);
+            ev_qn_store(&w->qn, x, w->xt, g, w->gt, 1e-12); /* pairs without positive curvature s.y are skipped */
             memcpy(x, w->xt, n * sizeof *x);
             memcpy(g, w->gt, n * sizeof *g);
             *f = ft;
