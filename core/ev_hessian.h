@@ -9,7 +9,12 @@
  * (d2A/dx_j dy_{j+1} = 1/2, d2A/dy_j dx_{j+1} = -1/2) and d2P the sum over
  * sides of the length Hessian (I - e e^T)/l in the four blocks of the side's
  * end points; the height column is E_Ah gA + E_Ph gP and the corner E_hh.
- * Checked against finite differences of the analytic gradient (tests/relax3d). */
+ * Checked against finite differences of the analytic gradient (tests/relax3d).
+ *
+ * Asymmetric prisms (SM I geometry, apical and basal vertices independent):
+ * ev_hessian_eval_asym, whose outer-product part is exact and whose geometric
+ * curvature part is a central difference of the analytic gradients
+ * (hessian_asym.c states the formula and its error). */
 #ifndef EV_HESSIAN_H
 #define EV_HESSIAN_H
 
@@ -33,6 +38,10 @@ void ev_hessian_projected_cell(const ev_projected_params *p, double A, double P,
 /* The vertex-graph pattern of t (vertices sharing a cell couple), block 2:
  * unknown 2v + k is coordinate k of vertex v. NULL on failure. */
 ev_sparse *ev_hessian_pattern(const ev_tissue *t);
+/* The same with `layers` = 1 (as above) or 2: nodes 0 .. nv-1 are the apical
+ * vertices, nv .. 2nv-1 the basal ones (unknown 2 (nv + v) + k), and both
+ * layers of the vertices of a cell couple (asymmetric prisms). */
+ev_sparse *ev_hessian_pattern_layers(const ev_tissue *t, int layers);
 
 /* Where each cell's block goes in K: for every cell c (n sides, m = 2n
  * unknowns) the m (m + 1) / 2 value positions (ev_sparse_index) of its upper
@@ -40,6 +49,9 @@ ev_sparse *ev_hessian_pattern(const ev_tissue *t);
  * (tissue topology, pattern); NULL on failure (message set). */
 typedef struct ev_hessian_map ev_hessian_map;
 ev_hessian_map *ev_hessian_map_alloc(const ev_tissue *t, const ev_sparse *K);
+/* For a pattern of ev_hessian_pattern_layers(t, layers): m = 2 layers n
+ * unknowns per cell, apical ones first (ev_hessian_eval_asym's order). */
+ev_hessian_map *ev_hessian_map_alloc_layers(const ev_tissue *t, const ev_sparse *K, int layers);
 void ev_hessian_map_free(ev_hessian_map *map); /* NULL is a no-op */
 
 /* Hessian of the model at positions pos[nv][2] (and height h): K (pattern of
@@ -50,5 +62,14 @@ void ev_hessian_map_free(ev_hessian_map *map); /* NULL is a no-op */
 void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
                      const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
                      double *hh);
+
+/* Hessian of the asymmetric-prism VAE energy (p->asymmetric; every term of
+ * ev_vae.h) at apical pos[nv][2], basal basal[nv][2] and height h: K (pattern
+ * of ev_hessian_pattern_layers(t, 2)) is overwritten with the vertex block
+ * (unknowns: apical 2v + k, basal 2 (nv + v) + k); hcol [nv][4] (may be NULL)
+ * receives d2W/du dh in the same order and *hh (may be NULL) d2W/dh2. map from
+ * ev_hessian_map_alloc_layers(t, K, 2) or NULL (searched). EV_OK or EV_ENOMEM. */
+int ev_hessian_eval_asym(const ev_tissue *t, const ev_vae_params *p, const double *pos, const double *basal, double h,
+                         ev_sparse *K, const ev_hessian_map *map, double *hcol, double *hh);
 
 #endif

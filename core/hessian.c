@@ -2,6 +2,7 @@
 #include "ev_hessian.h"
 
 #include "ev_error.h"
+#include "hessian_impl.h"
 #include "ev_geom.h"
 #include "ev_prism.h"
 
@@ -34,9 +35,15 @@ void ev_hessian_projected_cell(const ev_projected_params *p, double A, double P,
     d->PP = 2.0;
 }
 
-ev_sparse *ev_hessian_pattern(const ev_tissue *t)
+ev_sparse *ev_hessian_pattern(const ev_tissue *t) { return ev_hessian_pattern_layers(t, 1); }
+
+ev_sparse *ev_hessian_pattern_layers(const ev_tissue *t, int layers)
 {
     const int nv = t->nv;
+    if (layers != 1 && layers != 2) {
+        ev_error_set(EV_EINVAL, "a Hessian pattern has 1 or 2 vertex layers (got %d)", layers);
+        return NULL;
+    }
     int *cnt = calloc((size_t)nv + 1, sizeof *cnt), *ptr = NULL, *adj = NULL;
     ev_sparse *s = NULL;
     if (!cnt) goto nomem;
@@ -56,7 +63,33 @@ ev_sparse *ev_hessian_pattern(const ev_tissue *t)
                 if (k != j) adj[ptr[cv[j]] + cnt[cv[j]]++] = cv[k];
     }
     /* two vertices sharing two cells are listed twice: ev_sparse_alloc_graph ignores duplicates */
-    s = ev_sparse_alloc_graph(nv, 2, ptr, adj);
+    if (layers == 1) {
+        s = ev_sparse_alloc_graph(nv, 2, ptr, adj);
+    } else {
+        /* apical node v and basal node nv + v: each couples to both layers of every vertex of its
+         * cells, and to its own other layer */
+        int *ptr2 = malloc(((size_t)2 * nv + 1) * sizeof *ptr2);
+        int *adj2 = malloc(((size_t)4 * ptr[nv] + 2 * (size_t)nv + 1) * sizeof *adj2);
+        if (!ptr2 || !adj2) {
+            free(ptr2);
+            free(adj2);
+            goto nomem;
+        }
+        int q = 0;
+        for (int node = 0; node < 2 * nv; node++) {
+            const int v = node % nv;
+            ptr2[node] = q;
+            adj2[q++] = node < nv ? nv + v : v;
+            for (int k = ptr[v]; k < ptr[v + 1]; k++) {
+                adj2[q++] = adj[k];
+                adj2[q++] = nv + adj[k];
+            }
+        }
+        ptr2[2 * nv] = q;
+        s = ev_sparse_alloc_graph(2 * nv, 2, ptr2, adj2);
+        free(ptr2);
+        free(adj2);
+    }
     free(cnt);
     free(ptr);
     free(adj);
@@ -69,27 +102,27 @@ nomem:
     return NULL;
 }
 
-struct ev_hessian_map {
-    size_t *start; /* [nc + 1] first position of cell c in idx */
-    int *idx;      /* value positions, cell by cell */
-};
-
 ev_hessian_map *ev_hessian_map_alloc(const ev_tissue *t, const ev_sparse *K)
+{
+    return ev_hessian_map_alloc_layers(t, K, 1);
+}
+
+ev_hessian_map *ev_hessian_map_alloc_layers(const ev_tissue *t, const ev_sparse *K, int layers)
 {
     ev_hessian_map *map = calloc(1, sizeof *map);
     if (!map || !(map->start = malloc(((size_t)t->nc + 1) * sizeof *map->start))) goto nomem;
     map->start[0] = 0;
     for (int c = 0; c < t->nc; c++) {
-        size_t m = 2 * (size_t)t->cell_n[c];
+        size_t m = 2 * (size_t)layers * t->cell_n[c];
         map->start[c + 1] = map->start[c] + m * (m + 1) / 2;
     }
     if (!(map->idx = malloc((map->start[t->nc] + 1) * sizeof *map->idx))) goto nomem;
     for (int c = 0; c < t->nc; c++) {
-        const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES, m = 2 * t->cell_n[c];
+        const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES, n = t->cell_n[c], m = 2 * layers * n;
         int *q = map->idx + map->start[c];
         for (int i = 0; i < m; i++)
             for (int k = i; k < m; k++) {
-                *q = ev_sparse_index(K, 2 * cv[i / 2] + i % 2, 2 * cv[k / 2] + k % 2);
+                *q = ev_sparse_index(K, ev_hessian_local_unknown(t, cv, n, i), ev_hessian_local_unknown(t, cv, n, k));
                 if (*q++ < 0) {
                     ev_hessian_map_free(map);
                     ev_error_set(EV_EINVAL, "cell %d is not in the Hessian pattern", c);
@@ -164,7 +197,7 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
                     else H[col * m + r] -= Mb[p][q];
                 }
         }
-        const int *q = map ? map->idx + map->start[c] : NULL;
+        const int *q = map ? ev_hessian_map_cell(map, c) : NULL;
         for (int i = 0; i < m; i++) {
             int gi = 2 * cv[i / 2] + i % 2;
             if (q)

@@ -29,7 +29,8 @@ struct ev_relax {
     int nrelax;          /* relaxations done (perturb_once) */
     ev_sparse *K;        /* newton: the vertex Hessian */
     ev_hessian_map *hmap;/* newton: where each cell's block goes in K */
-    double *dir0;        /* newton: [ne][2] unit apical side directions of the input tissue */
+    double *dir0;        /* newton: [layers][ne][2] unit side directions of the input tissue (apical, then
+                            basal when asymmetric) */
     int disp;            /* positions are unknowns as displacements from ref (see pack) */
     double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
     double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
@@ -42,7 +43,6 @@ static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
 const char *ev_relax_newton_unsupported(const ev_relax_params *p)
 {
     if (p->model == EV_MODEL_PROJECTED) return NULL;
-    if (p->vae.asymmetric) return "the newton minimizer does not support --asymmetric";
     if (p->vae.general) return "the newton minimizer does not support --general-geometry";
     if (p->free_box) return "the newton minimizer does not support --free-box";
     return NULL;
@@ -68,6 +68,17 @@ static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, v
     return EV_OK;
 }
 
+/* Asymmetric prisms: unknowns apical positions, basal positions (x + ib), x_h. */
+static int hess_asym(const double *x, ev_sparse *K, double *B, double *D, void *params)
+{
+    ev_relax *r = params;
+    double h = x[r->ih] / r->sq, hh;
+    int st = ev_hessian_eval_asym(r->t, &r->p.vae, x, x + r->ib, h, K, r->hmap, B, &hh);
+    for (size_t i = 0; i < r->ih; i++) B[i] /= r->sq;
+    D[0] = hh / (r->sq * r->sq);
+    return st;
+}
+
 static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *params)
 {
     ev_relax *r = params;
@@ -90,16 +101,17 @@ static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *p
  * input tissue (the orientation that keeps the cells' order around the
  * vertex; the opposite would fold the two cells over each other). Without
  * this a state that ended collapsed froze every later state of its sweep
- * (each stalled after one iteration: no step passed the check). Positions
- * are displacements (r->disp) in every run Newton supports. */
+ * (each stalled after one iteration: no step passed the check). Asymmetric
+ * prisms: the basal sides are checked the same way. */
 #define EV_RELAX_SIDE_SHRINK 0.25
 
 /* The box in whose frame the position unknowns live (the free box: the
  * reference box; positions are lambda x). */
 static const double *unknowns_box(const ev_relax *r) { return r->p.free_box ? r->ref_box : r->t->box; }
 
-/* Apical side e (tail -> head) of the unknowns x into d[2]: eref + du with
- * displacements, else the minimum image in box. */
+/* Side e (tail -> head) of the layer of unknowns x (apical: x; basal: x + ib)
+ * into d[2]: eref + du with displacements (apical only), else the minimum
+ * image in box. */
 static void side_vector(const ev_relax *r, const double *x, const double *box, int e, double d[2])
 {
     const int a = r->t->edge_v[2 * e], b = r->t->edge_v[2 * e + 1];
@@ -114,35 +126,44 @@ static void side_vector(const ev_relax *r, const double *x, const double *box, i
     }
 }
 
+/* Vertex layers among the unknowns: 2 for asymmetric prisms (apical, basal), else 1. */
+static int layers(const ev_relax *r) { return r->p.model == EV_MODEL_VAE && r->p.vae.asymmetric ? 2 : 1; }
+
 static int side_check(const double *x, const double *xt, void *params)
 {
     const ev_relax *r = params;
     const double *box = unknowns_box(r);
     const double tiny2 = EV_RELAX_COLLAPSED * EV_RELAX_COLLAPSED * box[0] * box[1] / r->t->nc;
-    for (int e = 0; e < r->t->ne; e++) {
-        double d[2], dt[2];
-        side_vector(r, x, box, e, d);
-        side_vector(r, xt, box, e, dt);
-        double l2 = d[0] * d[0] + d[1] * d[1], t2 = dt[0] * dt[0] + dt[1] * dt[1];
-        if (l2 < tiny2) { /* collapsed: it may stay so, or open along its direction in the input tissue */
-            if (t2 >= tiny2 && !(dt[0] * r->dir0[2 * e] + dt[1] * r->dir0[2 * e + 1] > 0.0)) return 0;
-            continue;
+    const int ne = r->t->ne;
+    for (int l = 0; l < layers(r); l++)
+        for (int e = 0; e < ne; e++) {
+            double d[2], dt[2];
+            const double *u0 = r->dir0 + 2 * ((size_t)l * ne + e);
+            side_vector(r, x + l * r->ib, box, e, d);
+            side_vector(r, xt + l * r->ib, box, e, dt);
+            double l2 = d[0] * d[0] + d[1] * d[1], t2 = dt[0] * dt[0] + dt[1] * dt[1];
+            if (l2 < tiny2) { /* collapsed: it may stay so, or open along its direction in the input tissue */
+                if (t2 >= tiny2 && !(dt[0] * u0[0] + dt[1] * u0[1] > 0.0)) return 0;
+                continue;
+            }
+            if (!(d[0] * dt[0] + d[1] * dt[1] > 0.0) || t2 < EV_RELAX_SIDE_SHRINK * EV_RELAX_SIDE_SHRINK * l2)
+                return 0;
         }
-        if (!(d[0] * dt[0] + d[1] * dt[1] > 0.0) || t2 < EV_RELAX_SIDE_SHRINK * EV_RELAX_SIDE_SHRINK * l2) return 0;
-    }
     return 1;
 }
 
-/* The shortest apical side of the unknowns x, in units of sqrt(box area / N). */
+/* The shortest side (apical, and basal for asymmetric prisms) of the
+ * unknowns x, in units of sqrt(box area / N). */
 static double shortest_side(const ev_relax *r, const double *x)
 {
     const double *box = unknowns_box(r);
     double l2 = INFINITY;
-    for (int e = 0; e < r->t->ne; e++) {
-        double d[2];
-        side_vector(r, x, box, e, d);
-        l2 = fmin(l2, d[0] * d[0] + d[1] * d[1]);
-    }
+    for (int l = 0; l < layers(r); l++)
+        for (int e = 0; e < r->t->ne; e++) {
+            double d[2];
+            side_vector(r, x + l * r->ib, box, e, d);
+            l2 = fmin(l2, d[0] * d[0] + d[1] * d[1]);
+        }
     return sqrt(l2 / (box[0] * box[1] / r->t->nc));
 }
 
@@ -246,19 +267,23 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
             ev_error_set(EV_EINVAL, "%s", why);
             goto fail;
         }
-        r->K = ev_hessian_pattern(r->t);
-        if (r->K) r->hmap = ev_hessian_map_alloc(r->t, r->K);
-        r->dir0 = malloc(((size_t)r->t->ne + 1) * 2 * sizeof *r->dir0);
+        const int nl = layers(r), ne = r->t->ne;
+        r->K = ev_hessian_pattern_layers(r->t, nl);
+        if (r->K) r->hmap = ev_hessian_map_alloc_layers(r->t, r->K, nl);
+        r->dir0 = malloc(((size_t)nl * ne + 1) * 2 * sizeof *r->dir0);
         if (!r->dir0) {
             ev_error_set(EV_ENOMEM, "out of memory");
             goto fail;
         }
-        for (int e = 0; e < r->t->ne; e++) {
-            double l = ev_edge_vector(r->t, e, r->t->pos, r->dir0 + 2 * e);
-            r->dir0[2 * e] /= l > 0 ? l : 1.0;
-            r->dir0[2 * e + 1] /= l > 0 ? l : 1.0;
-        }
-        if (!r->K || !r->hmap || ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
+        for (int l = 0; l < nl; l++)
+            for (int e = 0; e < ne; e++) {
+                double *u0 = r->dir0 + 2 * ((size_t)l * ne + e);
+                double len = ev_edge_vector(r->t, e, l ? r->t->pos_basal : r->t->pos, u0);
+                u0[0] /= len > 0 ? len : 1.0;
+                u0[1] /= len > 0 ? len : 1.0;
+            }
+        ev_minimize_hess hess = p->model == EV_MODEL_PROJECTED ? hess_projected : nl == 2 ? hess_asym : hess_vae;
+        if (!r->K || !r->hmap || ev_minimize_set_hessian(r->min, hess, r->K) ||
             ev_minimize_set_admissible(r->min, side_check))
             goto fail;
     }

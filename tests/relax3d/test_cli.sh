@@ -45,7 +45,7 @@ usage_case "free box in projected" "$H" --model projected --S0 5.8 --xi 1 --free
 usage_case "kA in 3D" "$H" --S0 5.8 --xi 1 --kA 5 $O
 usage_case "two sweeps" "$H" --model projected --p0-sweep 3.6:4:5 --xi-sweep 1:2:3 $O
 usage_case "bad minimizer" "$H" --S0 5.8 --xi 1 --minimizer simplex $O
-usage_case "newton with --asymmetric" "$H" --S0 5.8 --xi 1 --minimizer newton --asymmetric $O
+usage_case "newton with --general-geometry" "$H" --S0 5.8 --xi 1 --minimizer newton --general-geometry $O
 usage_case "newton with --free-box" "$H" --S0 5.8 --xi 1 --minimizer newton --free-box $O
 usage_case "bad predictor" "$H" --S0 5.8 --xi-sweep 0.8:1:3 --predictor quadratic $O
 usage_case "ftol 0" "$H" --S0 5.8 --xi 1 --ftol 0 $O
@@ -94,6 +94,15 @@ S=${EPIVAE_SOURCE:?}/data/tissue_d0.493.h5
     --quiet 2> "$T/se"; rc=$?
 [ $rc -eq 0 ] && grep -q "xi = 2.12 NOT converged: a side collapsed" "$T/se" && ok "restart sweep: xi 2.12 collapses" \
     || bad "restart sweep: rc $rc $(cat "$T/se")"
+
+# asymmetric prisms with Newton (apical-perimeter penalty, rigid apical side, perturbed lattice):
+# converges, and to FIRE's energy (compared in the python part)
+for m in newton fire; do
+    "$R" "$H" --asymmetric --S0 6 --gamma 0 --xi 0.93 --kP 1 --L0 3.5 --perturb 0.02 --seed 1 --minimizer $m \
+        -o "$T/asym_$m.h5" --quiet 2> "$T/se"; rc=$?
+    [ $rc -eq 0 ] && ! grep -q "NOT converged" "$T/se" && ok "asymmetric state converges with $m" \
+        || bad "asymmetric $m: rc $rc $(cat "$T/se")"
+done
 
 PY=/usr/bin/python3
 if [ -x $PY ] && $PY -c "import h5py" 2>/dev/null; then
@@ -152,6 +161,8 @@ rs = h5py.File(T + "/restart.h5", "r")["sweep"]
 sc = rs["start_control"][:]
 check(rs["converged"][0] == 1 and np.isnan(sc[0]) and sc[1] == rs["control"][0] and sc[2] == rs["control"][0],
       "after the collapsed xi 2.12 the next state starts from xi 2.04: start_control %s" % sc)
+E = [h5py.File(T + "/asym_%s.h5" % m, "r")["sweep/energy"][0] for m in ("newton", "fire")]
+check(abs(E[0] - E[1]) <= 1e-10 * abs(E[1]), "asymmetric: Newton's energy %.15g equals FIRE's %.15g" % (E[0], E[1]))
 sys.exit(1 if bad else 0)
 PYEOF
 else

@@ -9,6 +9,11 @@
  *     the symmetric-prism VAE energy with every term on (kV, S0, gamma, kh,
  *     kP) and for the projected model, on a disordered tissue whose cells
  *     straddle the periodic boundary; entries outside the pattern vanish.
+ *  2b. Asymmetric prisms (ev_hessian_eval_asym): the same comparison, every
+ *     apical and basal coordinate and h, all terms on, on a disordered tissue
+ *     with random apical/basal offsets straddling the boundary; the pattern
+ *     of two layers holds both layers of every vertex pair sharing a cell,
+ *     and the mapped assembly equals the searched one bit for bit.
  *  3. Supernodal factor (sparse_impl.h internals): on the 6x6 and a
  *     1024-cell (32x32) tissue pattern and on torus grid graphs with block 1
  *     and 3 (odd supernode and update sizes, kernel tails), random diagonally
@@ -230,54 +235,45 @@ static ev_sparse *grid_pattern(int nx, int ny, int block)
     return K;
 }
 
-/* gradient of the model at (pos, h): g [2nv], *gh */
-static void grad(const ev_tissue *t, const ev_vae_params *vp, const ev_projected_params *pp, const double *pos,
-                 double h, double *g, double *gh)
+/* The model's gradient at unknowns x [m] (apical, then basal when asymmetric)
+ * and height h: g [m], *gh. */
+typedef struct fd_model {
+    const ev_tissue *t;
+    const ev_vae_params *vp;      /* NULL: projected */
+    const ev_projected_params *pp;
+} fd_model;
+
+static void grad(const fd_model *md, const double *x, double h, double *g, double *gh)
 {
-    if (vp) ev_vae_energy(vp, t, pos, NULL, h, g, NULL, gh, NULL);
+    const ev_tissue *t = md->t;
+    if (md->vp && md->vp->asymmetric) ev_vae_energy(md->vp, t, x, x + 2 * t->nv, h, g, g + 2 * t->nv, gh, NULL);
+    else if (md->vp) ev_vae_energy(md->vp, t, x, NULL, h, g, NULL, gh, NULL);
     else {
-        ev_projected_energy(pp, t, pos, g);
+        ev_projected_energy(md->pp, t, x, g);
         *gh = 0;
     }
 }
 
-static void test_fd(const char *name, const ev_tissue *t, const ev_vae_params *vp, const ev_projected_params *pp,
-                    double h)
+/* K (order m; hcol [m], hh: the h column and corner when md has a height)
+ * against central differences of the gradient, column by column from x0 [m]. */
+static void check_fd(const char *name, const fd_model *md, const ev_sparse *K, const double *hcol, double hh,
+                     const double *x0, double h)
 {
-    const int m = 2 * t->nv, nu = m + (vp ? 1 : 0);
-    ev_sparse *K = ev_hessian_pattern(t);
-    double *hcol = calloc(m, sizeof *hcol), hh = 0;
-    ev_hessian_eval(t, vp, pp, t->pos, h, K, NULL, vp ? hcol : NULL, vp ? &hh : NULL);
-    { /* the cell map gives the same values as the searched assembly, bit for bit */
-        ev_sparse *K2 = ev_hessian_pattern(t);
-        ev_hessian_map *map = K2 ? ev_hessian_map_alloc(t, K2) : NULL;
-        CHECK(map != NULL, "%s: Hessian map", name);
-        if (map) {
-            ev_hessian_eval(t, vp, pp, t->pos, h, K2, map, NULL, NULL);
-            const size_t nz = ev_sparse_nnz(K);
-            size_t ndiff = 0;
-            for (size_t q = 0; q < nz; q++) ndiff += ev_sparse_values(K)[q] != ev_sparse_values(K2)[q];
-            CHECK(ndiff == 0 && nz == ev_sparse_nnz(K2), "%s: mapped assembly differs in %zu of %zu entries", name,
-                  ndiff, nz);
-        }
-        ev_hessian_map_free(map);
-        ev_sparse_free(K2);
-    }
+    const int m = ev_sparse_order(K), withh = md->vp != NULL, nu = m + withh;
     double *x = malloc(m * sizeof *x), *gp = malloc(m * sizeof *gp), *gm = malloc(m * sizeof *gm);
     double scale = 0, maxerr = 0;
     for (int i = 0; i < m; i++) scale = fmax(scale, fabs(ev_sparse_get(K, i, i)));
     const double eps = 1e-6;
     for (int j = 0; j < nu; j++) {
         double ghp, ghm, hp = h, hm = h;
-        memcpy(x, t->pos, m * sizeof *x);
+        memcpy(x, x0, m * sizeof *x);
         if (j < m) x[j] += eps;
         else hp += eps;
-        grad(t, vp, pp, x, hp, gp, &ghp);
+        grad(md, x, hp, gp, &ghp);
         if (j < m) x[j] -= 2 * eps;
         else hm -= eps;
-        grad(t, vp, pp, x, hm, gm, &ghm);
-        for (int i = 0; i <= m; i++) {
-            if (i == m && !vp) continue;
+        grad(md, x, hm, gm, &ghm);
+        for (int i = 0; i < nu; i++) {
             double fd = i < m ? (gp[i] - gm[i]) / (2 * eps) : (ghp - ghm) / (2 * eps);
             double an = (i < m && j < m) ? ev_sparse_get(K, i, j) : (i < m) ? hcol[i] : (j < m) ? hcol[j] : hh;
             double err = fabs(fd - an) / fmax(1.0, scale);
@@ -290,8 +286,77 @@ static void test_fd(const char *name, const ev_tissue *t, const ev_vae_params *v
     free(x);
     free(gp);
     free(gm);
+}
+
+/* Two assemblies of one pattern give the same bits. */
+static void check_same(const char *name, const ev_sparse *K, const ev_sparse *K2)
+{
+    const size_t nz = ev_sparse_nnz(K);
+    size_t ndiff = 0;
+    for (size_t q = 0; q < nz; q++) ndiff += ev_sparse_values((ev_sparse *)K)[q] != ev_sparse_values((ev_sparse *)K2)[q];
+    CHECK(ndiff == 0 && nz == ev_sparse_nnz(K2), "%s: mapped assembly differs in %zu of %zu entries", name, ndiff, nz);
+}
+
+static void test_fd(const char *name, const ev_tissue *t, const ev_vae_params *vp, const ev_projected_params *pp,
+                    double h)
+{
+    const int m = 2 * t->nv;
+    ev_sparse *K = ev_hessian_pattern(t);
+    double *hcol = calloc(m, sizeof *hcol), hh = 0;
+    ev_hessian_eval(t, vp, pp, t->pos, h, K, NULL, vp ? hcol : NULL, vp ? &hh : NULL);
+    { /* the cell map gives the same values as the searched assembly, bit for bit */
+        ev_sparse *K2 = ev_hessian_pattern(t);
+        ev_hessian_map *map = K2 ? ev_hessian_map_alloc(t, K2) : NULL;
+        CHECK(map != NULL, "%s: Hessian map", name);
+        if (map) {
+            ev_hessian_eval(t, vp, pp, t->pos, h, K2, map, NULL, NULL);
+            check_same(name, K, K2);
+        }
+        ev_hessian_map_free(map);
+        ev_sparse_free(K2);
+    }
+    fd_model md = {t, vp, pp};
+    check_fd(name, &md, K, hcol, hh, t->pos, h);
     free(hcol);
     ev_sparse_free(K);
+}
+
+/* Asymmetric prisms: the two-layer pattern, the mapped assembly, and the
+ * Hessian against differences of the full analytic gradient (ev_vae_energy). */
+static void test_fd_asym(const char *name, ev_tissue *t, const ev_vae_params *vp, double h)
+{
+    const int nv = t->nv, m = 4 * nv;
+    ev_sparse *K = ev_hessian_pattern_layers(t, 2), *K2 = ev_hessian_pattern_layers(t, 2);
+    CHECK(K && K2 && ev_sparse_order(K) == m, "%s: two-layer pattern: %s", name, ev_error_message());
+    if (!K || !K2) return;
+    /* pattern: apical-apical, apical-basal and basal-basal pairs of vertices sharing a cell */
+    int missing = 0;
+    for (int c = 0; c < t->nc; c++)
+        for (int j = 0; j < t->cell_n[c]; j++)
+            for (int k = 0; k < t->cell_n[c]; k++) {
+                int u = t->cell_v[c * EV_MAX_SIDES + j], v = t->cell_v[c * EV_MAX_SIDES + k];
+                for (int la = 0; la < 2; la++)
+                    for (int lb = 0; lb < 2; lb++)
+                        missing += ev_sparse_index(K, 2 * (la * nv + u), 2 * (lb * nv + v) + 1) < 0;
+            }
+    CHECK(missing == 0, "%s: %d vertex-layer pairs missing from the pattern", name, missing);
+    double *hcol = calloc(m, sizeof *hcol), hh = 0, *x0 = malloc(m * sizeof *x0);
+    CHECK(ev_hessian_eval_asym(t, vp, t->pos, t->pos_basal, h, K, NULL, hcol, &hh) == EV_OK, "%s: eval", name);
+    ev_hessian_map *map = ev_hessian_map_alloc_layers(t, K2, 2);
+    CHECK(map != NULL, "%s: Hessian map: %s", name, ev_error_message());
+    if (map) {
+        ev_hessian_eval_asym(t, vp, t->pos, t->pos_basal, h, K2, map, NULL, NULL);
+        check_same(name, K, K2);
+    }
+    memcpy(x0, t->pos, 2 * nv * sizeof *x0);
+    memcpy(x0 + 2 * nv, t->pos_basal, 2 * nv * sizeof *x0);
+    fd_model md = {t, vp, NULL};
+    check_fd(name, &md, K, hcol, hh, x0, h);
+    free(hcol);
+    free(x0);
+    ev_hessian_map_free(map);
+    ev_sparse_free(K);
+    ev_sparse_free(K2);
 }
 
 int main(void)
@@ -310,6 +375,15 @@ int main(void)
     test_fd("vae (kV, S0, gamma)", t, &v0, NULL, 0.8);
     ev_projected_params pp = {.kA = 100, .p0 = 3.75};
     test_fd("projected", t, NULL, &pp, 0);
+    {
+        ev_tissue *ta = rx_disordered(5, 6, 0.1, 0.12, 0.41, 0.67, 13);
+        CHECK(ta && ev_tissue_validate(ta) == EV_OK, "asymmetric tissue invalid: %s", ev_error_message());
+        if (!ta->edge_v) ev_tissue_build_edges(ta);
+        ev_vae_params va = {.S0 = 5.8, .gamma = 0.4, .kV = 100, .kh = 0.7, .h0 = 1.3, .kP = 0.8, .L0 = 3.5,
+                            .asymmetric = 1};
+        test_fd_asym("asymmetric vae (all terms)", ta, &va, 1.1);
+        ev_tissue_free(ta);
+    }
     ev_sparse *K = ev_hessian_pattern(t);
     test_supernodal("supernodal 6x6 tissue", K, 0);
     ev_sparse_free(K);
