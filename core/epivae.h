@@ -17,7 +17,7 @@
 #ifndef EPIVAE_H
 #define EPIVAE_H
 
-#define EV_VERSION "0.2.0"
+#include "ev_version.h" /* EV_VERSION, from meson.build */
 
 #include "ev_error.h"
 #include "ev_cpu.h"

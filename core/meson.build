@@ -7,7 +7,11 @@ core_sources += files('prism.c', 'vae.c', 'projected.c', 'minimize.c', 'lbfgs.c'
 # Analysis: statistics, structure factor, fits.
 core_sources += files('tissue_stats.c', 'structure.c', 'atable.c', 'sweep_analysis.c', 'fit.c')
 
-epivae_lib = library('epivae', core_sources,
+# EV_VERSION (epivae.h) = meson.build's project version, so tools, files and meson agree
+ev_version_h = configure_file(input : 'ev_version.h.in', output : 'ev_version.h',
+  configuration : {'VERSION' : meson.project_version()})
+
+epivae_lib = library('epivae', core_sources, ev_version_h,
   dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep],
   install : true)
 

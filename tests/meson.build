@@ -2,6 +2,7 @@
 test_env = environment()
 test_env.set('EPIVAE_BUILD', meson.project_build_root())
 test_env.set('EPIVAE_SOURCE', meson.project_source_root())
+test_env.set('EPIVAE_VERSION', meson.project_version())
 subdir('core')
 subdir('generator')
 subdir('relax3d')
