@@ -199,11 +199,11 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
         }
         const int *q = map ? ev_hessian_map_cell(map, c) : NULL;
         for (int i = 0; i < m; i++) {
-            int gi = 2 * cv[i / 2] + i % 2;
+            int gi = ev_hessian_local_unknown(t, cv, n, i);
             if (q)
                 for (int k = i; k < m; k++) Kx[*q++] += H[i * m + k];
             else
-                for (int k = i; k < m; k++) ev_sparse_add(K, gi, 2 * cv[k / 2] + k % 2, H[i * m + k]);
+                for (int k = i; k < m; k++) ev_sparse_add(K, gi, ev_hessian_local_unknown(t, cv, n, k), H[i * m + k]);
             if (hcol) hcol[gi] += d.Ah * gA[i] + d.Ph * gP[i];
         }
         dhh += d.hh;

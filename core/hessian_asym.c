@@ -33,8 +33,8 @@
 #define EV_HESSIAN_ASYM_STEP 7.62939453125e-06 /* 2^-17 [V0^(1/3)]: exact in binary */
 
 /* The weighted gradient C(u) [4n+1] of the cell at (a, b, h) with the
- * coefficients c = {cV, cS, cL, cP}; optional outputs: the geometry (pc) and
- * the apical perimeter gradient gP [2n] and perimeter *P. */
+ * coefficients c = {cV, cS, cL, cP}; pc, gP [2n] and *P are scratch (left
+ * holding the geometry, the apical perimeter gradient and perimeter there). */
 static void weighted_grad(int n, const double *a, const double *b, double h, const double c[4], double *out,
                           ev_prism_cell *pc, double *gP, double *P)
 {
@@ -66,7 +66,6 @@ static void local_grad(int n, const double *g, double *out)
 int ev_hessian_eval_asym(const ev_tissue *t, const ev_vae_params *p, const double *pos, const double *basal, double h,
                          ev_sparse *K, const ev_hessian_map *map, double *hcol, double *hh)
 {
-    enum { MM = 4 * EV_MAX_SIDES + 1 };
     int nmax = 0;
     for (int c = 0; c < t->nc; c++) nmax = t->cell_n[c] > nmax ? t->cell_n[c] : nmax;
     const size_t mm = 4 * (size_t)nmax + 1;

@@ -68,25 +68,18 @@ static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, v
     return EV_OK;
 }
 
-/* Asymmetric prisms: unknowns apical positions, basal positions (x + ib), x_h. */
-static int hess_asym(const double *x, ev_sparse *K, double *B, double *D, void *params)
-{
-    ev_relax *r = params;
-    double h = x[r->ih] / r->sq, hh;
-    int st = ev_hessian_eval_asym(r->t, &r->p.vae, x, x + r->ib, h, K, r->hmap, B, &hh);
-    for (size_t i = 0; i < r->ih; i++) B[i] /= r->sq;
-    D[0] = hh / (r->sq * r->sq);
-    return st;
-}
-
+/* Prisms; asymmetric ones have the basal positions at x + ib (absolute
+ * coordinates) and the two-layer pattern. */
 static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *params)
 {
     ev_relax *r = params;
     double h = x[r->ih] / r->sq, hh;
-    ev_hessian_eval(r->t, &r->p.vae, NULL, positions_of(r, x), h, K, r->hmap, B, &hh);
+    int st = EV_OK;
+    if (r->p.vae.asymmetric) st = ev_hessian_eval_asym(r->t, &r->p.vae, x, x + r->ib, h, K, r->hmap, B, &hh);
+    else ev_hessian_eval(r->t, &r->p.vae, NULL, positions_of(r, x), h, K, r->hmap, B, &hh);
     for (size_t i = 0; i < r->ih; i++) B[i] /= r->sq;
     D[0] = hh / (r->sq * r->sq);
-    return EV_OK;
+    return st;
 }
 
 /* Newton's step check: no side may shrink below EV_RELAX_SIDE_SHRINK of its
@@ -282,8 +275,8 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
                 u0[0] /= len > 0 ? len : 1.0;
                 u0[1] /= len > 0 ? len : 1.0;
             }
-        ev_minimize_hess hess = p->model == EV_MODEL_PROJECTED ? hess_projected : nl == 2 ? hess_asym : hess_vae;
-        if (!r->K || !r->hmap || ev_minimize_set_hessian(r->min, hess, r->K) ||
+        if (!r->K || !r->hmap ||
+            ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
             ev_minimize_set_admissible(r->min, side_check))
             goto fail;
     }

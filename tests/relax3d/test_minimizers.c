@@ -41,21 +41,24 @@ static void compare_methods(const char *name, const ev_tissue *start, ev_relax_p
      * energy decrease of a step, ~f^2/k, is then at the round-off of W); they
      * are asked for 1e-9 and must either reach it or stop by stalling (not by
      * the iteration cap), and the energies must agree to 1e-10 all the same */
-    double E[8];
-    for (int k = 0; k < NM && k < 8; k++) {
+    enum { NMAX = 8 };
+    double E[NMAX];
+    CHECK(NM <= NMAX, "%s: %d methods, at most %d", name, NM, NMAX);
+    if (NM > NMAX) return;
+    for (int k = 0; k < NM; k++) {
         int conv, stalled;
         long it;
         double fm;
-        int gsl = methods[k] == EV_MIN_CG || methods[k] == EV_MIN_BFGS || methods[k] == EV_MIN_EULER;
-        double ftol = gsl ? 1e-9 : 1e-11;
+        const int gsl = methods[k] == EV_MIN_CG || methods[k] == EV_MIN_BFGS;
+        /* Euler (as before) is asked for 1e-9 too: 1e-11 would take it millions of steps more */
+        const double ftol = gsl || methods[k] == EV_MIN_EULER ? 1e-9 : 1e-11;
         E[k] = relax_with(start, p, methods[k], ftol, control, value, &conv, &it, &stalled, &fm);
-        gsl = methods[k] == EV_MIN_CG || methods[k] == EV_MIN_BFGS;
         CHECK(conv || (gsl && stalled), "%s: %s did not converge to ftol %g in %ld iterations", name,
               ev_minimize_method_name(methods[k]), ftol, it);
         fprintf(stderr, "%s: %-5s E = %.15g (%ld iterations, max force %.2g%s)\n", name,
                 ev_minimize_method_name(methods[k]), E[k], it, fm, stalled ? ", stalled" : "");
     }
-    for (int k = 1; k < NM && k < 8; k++)
+    for (int k = 1; k < NM; k++)
         CHECK(fabs(E[k] - E[0]) <= 1e-10 * fabs(E[0]), "%s: %s energy %.15g differs from FIRE %.15g", name,
               ev_minimize_method_name(methods[k]), E[k], E[0]);
     if (isfinite(expect))
