@@ -94,6 +94,9 @@ double ev_edge_vector(const ev_tissue *t, int e, const double *p, double d[2]);
 /* Fraction of non-hexagons d = 1 - f6. */
 double ev_tissue_disorder(const ev_tissue *t);
 
+/* Number of cells with exactly n sides (n = 4: quadrilaterals). */
+int ev_tissue_count_sided(const ev_tissue *t, int n);
+
 /* Translate every position by (dx, dy) and wrap into [0, L). */
 void ev_tissue_translate(ev_tissue *t, double dx, double dy);
 

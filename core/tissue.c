@@ -264,12 +264,17 @@ double ev_edge_vector(const ev_tissue *t, int e, const double *p, double d[2])
     return hypot(d[0], d[1]);
 }
 
+int ev_tissue_count_sided(const ev_tissue *t, int n)
+{
+    int k = 0;
+    for (int c = 0; c < t->nc; c++) k += (t->cell_n[c] == n);
+    return k;
+}
+
 double ev_tissue_disorder(const ev_tissue *t)
 {
     if (t->nc == 0) return 0.0;
-    int n6 = 0;
-    for (int c = 0; c < t->nc; c++) n6 += (t->cell_n[c] == 6);
-    return 1.0 - (double)n6 / (double)t->nc;
+    return 1.0 - (double)ev_tissue_count_sided(t, 6) / (double)t->nc;
 }
 
 static double wrap1(double x, double L)

@@ -44,6 +44,8 @@ static const char usage_text[] =
     "  --target-d D         melt once, then vary quench rate and quench seed until\n"
     "                       |d - D| <= tolerance (exit 3 with the closest sample if not)\n"
     "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
+    "  --max-quads N        with --target-d: accept only samples with at most N\n"
+    "                       quadrilaterals (default: any number)\n"
     "Run control:\n"
     "  --seed S             seed of the random generator (1)\n"
     "  --rng KIND           xoshiro256ss-x8 (8 interleaved streams, SIMD; default) |\n"
@@ -67,6 +69,7 @@ typedef struct config {
     unsigned long quench_seed;
     double target_d, d_tol;
     long target_max;
+    long max_quads; /* accepted quadrilaterals with --target-d (-1: any) */
     const char *out, *checkpoint, *resume;
     double ck_interval;
     int progress, quiet;
@@ -155,7 +158,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         static const char *const with_value[] = {
             "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
             "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
-            "--target-d", "--d-tolerance", "--target-max-attempts", "--checkpoint", "--checkpoint-interval",
+            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--checkpoint", "--checkpoint-interval",
             "--resume", "--history-interval", "--quench-seed", "--rng", NULL};
         int known = 0;
         for (int k = 0; with_value[k]; k++)
@@ -197,6 +200,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
             if (!(c->target_d >= 0 && c->target_d <= 1)) bad("--target-d must lie in [0, 1], got '%s'", val);
         } else if (!strcmp(a, "--d-tolerance")) c->d_tol = positive(a, val);
         else if (!strcmp(a, "--target-max-attempts")) c->target_max = integer(a, val, 1, 10000);
+        else if (!strcmp(a, "--max-quads")) c->max_quads = integer(a, val, 0, 1000000000L);
         else if (!strcmp(a, "--checkpoint")) c->checkpoint = val;
         else if (!strcmp(a, "--checkpoint-interval")) c->ck_interval = positive(a, val);
         else if (!strcmp(a, "--history-interval")) c->par.history_interval = positive(a, val);
@@ -217,6 +221,7 @@ static void config_default(config *c)
     c->target_d = NAN;
     c->d_tol = 0.005;
     c->target_max = 30;
+    c->max_quads = -1;
     c->ck_interval = 50.0;
 }
 
@@ -234,6 +239,7 @@ static void parse_run(int argc, char **argv, config *c)
     if (!c->out) bad("no output given (-o FILE, or -o - for standard output)");
     if (ev_integrate_params_check(&c->par)) bad("%s", ev_error_message());
     if (!isnan(c->target_d) && !strcmp(c->preset, "hex")) bad("--target-d needs a disordered protocol, not --preset hex");
+    if (isnan(c->target_d) && c->max_quads >= 0) bad("--max-quads needs --target-d");
     if (!isnan(c->target_d) && c->checkpoint) bad("--target-d cannot be combined with --checkpoint");
     if (!strcmp(c->preset, "hex") && c->checkpoint) bad("--preset hex has nothing to checkpoint");
 }
@@ -276,6 +282,8 @@ typedef struct target_log {
     size_t n;
     double rate[10000], d[10000];
     int64_t seed[10000];
+    int64_t quads[10000];        /* quadrilaterals of each attempt's sample */
+    int64_t quads_quench[10000]; /* ... at the end of its quench */
     int reached;
     size_t best; /* index of the attempt written */
 } target_log;
@@ -304,6 +312,7 @@ static int write_params(hid_t f, const config *c)
     if (!st) st = ev_h5_attr_write_double(f, "target_d", c->target_d);
     if (!st) st = ev_h5_attr_write_double(f, "d_tolerance", c->d_tol);
     if (!st) st = ev_h5_attr_write_int(f, "target_max_attempts", c->target_max);
+    if (!st) st = ev_h5_attr_write_int(f, "target_max_quads", c->max_quads);
     if (!st) st = ev_h5_attr_write_string(f, "rng", ev_ou_rng_kind_name(p->rng));
     return st;
 }
@@ -342,6 +351,8 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
         st = ev_h5_write_double(f, "target/quench_rate", 1, &n, tl->rate);
         if (!st) st = ev_h5_write_int64(f, "target/quench_seed", 1, &n, tl->seed);
         if (!st) st = ev_h5_write_double(f, "target/d", 1, &n, tl->d);
+        if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals", 1, &n, tl->quads);
+        if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals_quench", 1, &n, tl->quads_quench);
         if (!st) st = ev_h5_attr_write_int(f, "target_attempts", (int64_t)tl->n);
         if (!st) st = ev_h5_attr_write_int(f, "target_reached", tl->reached);
     }
@@ -542,19 +553,31 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
         }
         char label[48];
         snprintf(label, sizeof label, "try %ld ", k + 1);
+        /* to the end of the quench (same trajectory as one run), then the relaxation */
+        int64_t quench_end = trial->quench_start + trial->n_quench;
+        if ((st = run(trial, c, pr, argc, argv, quench_end, label))) {
+            ev_integrate_free(trial);
+            break;
+        }
+        int quads_quench = ev_tissue_count_sided(trial->t, 4);
         if ((st = run(trial, c, pr, argc, argv, -1, label)) || (st = ev_integrate_finish(trial))) {
             ev_integrate_free(trial);
             break;
         }
         double d = ev_tissue_disorder(trial->t);
+        int quads = ev_tissue_count_sided(trial->t, 4);
         tl->rate[tl->n] = rate;
         tl->seed[tl->n] = reseed ? (int64_t)qs : -1;
         tl->d[tl->n] = d;
+        tl->quads[tl->n] = quads;
+        tl->quads_quench[tl->n] = quads_quench;
         tl->n++;
         if (!c->quiet)
-            fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f\n", pr->enabled ? "\n" : "",
-                    prog, D, k + 1, rate, d);
-        double err = fabs(d - D);
+            fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f, quadrilaterals: %d (%d after the quench)\n",
+                    pr->enabled ? "\n" : "", prog, D, k + 1, rate, d, quads, quads_quench);
+        /* an attempt with too many quadrilaterals ranks behind every one within the limit */
+        int quads_ok = c->max_quads < 0 || quads <= c->max_quads;
+        double err = fabs(d - D) + (quads_ok ? 0.0 : 2.0);
         if (err < best_err) {
             ev_integrate_free(best);
             best = trial;
@@ -563,7 +586,7 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
         } else {
             ev_integrate_free(trial);
         }
-        if (err <= c->d_tol) {
+        if (quads_ok && err <= c->d_tol) {
             tl->reached = 1;
             break;
         }
@@ -673,8 +696,11 @@ int main(int argc, char **argv)
         }
         summary(&c, best->t, best, ev_wall_time() - w0);
         if (!tl.reached) {
-            fprintf(stderr, "%s: target d = %.4f not reached within %ld attempts; wrote the closest sample (d = %.4f)\n",
-                    prog, c.target_d, c.target_max, ev_tissue_disorder(best->t));
+            char quads[64] = "";
+            if (c.max_quads >= 0)
+                snprintf(quads, sizeof quads, " with at most %ld quadrilaterals", c.max_quads);
+            fprintf(stderr, "%s: target d = %.4f%s not reached within %ld attempts; wrote the closest sample (d = %.4f, %d quadrilaterals)\n",
+                    prog, c.target_d, quads, c.target_max, ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4));
             code = 3;
         }
         ev_integrate_free(best);

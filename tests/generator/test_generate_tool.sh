@@ -24,7 +24,8 @@ SMALL="--nx 8 --ny 8 --melt-time 20 --quench-rate 0.2 --relax-time 10 --seed 3 -
 # argument errors: exit 2, one line "epivae-generate: ..." (plus the Try line), no output file
 for args in "--nx abc -o x.h5" "--ny 7 -o x.h5" "--dt -1 -o x.h5" "--bogus -o x.h5" "--preset d0.9 -o x.h5" \
             "--t1-length 0.5 -o x.h5" "--t1-tension maybe -o x.h5" "--quench-rate 0 -o x.h5" "--nx 8" \
-            "--sigma nan -o x.h5" "--target-d 1.5 -o x.h5" "--resume ck.h5 --nx 4 -o x.h5" "-o"; do
+            "--sigma nan -o x.h5" "--target-d 1.5 -o x.h5" "--max-quads 0 -o x.h5" "--target-d 0.3 --max-quads -1 -o x.h5" \
+            "--resume ck.h5 --nx 4 -o x.h5" "-o"; do
     # shellcheck disable=SC2086
     "$GEN" $args > out.txt 2> err.txt
     rc=$?
@@ -133,6 +134,27 @@ import sys, h5py, numpy as np
 a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
 assert np.array_equal(a["vertices/position"][()], b["vertices/position"][()])
 assert np.array_equal(a["cells/vertex"][()], b["cells/vertex"][()])
+PYEOF
+
+# --target-d with --max-quads 0: on this seed the first two attempts land within the
+# tolerance but contain quadrilaterals, so the search goes on (measured: d = 0.4375 / 2,
+# 0.4531 / 1, then 0.5312 / 0)
+"$GEN" --nx 8 --ny 8 --melt-time 20 --relax-time 10 --seed 4 --quiet --target-d 0.45 --d-tolerance 0.1 \
+    --max-quads 0 --target-max-attempts 12 -o q.h5
+rc=$?
+$PY - q.h5 <<'PYEOF' && [ $rc -eq 0 ] && ok "target-d --max-quads 0 (exit $rc)" || bad "target-d --max-quads 0 (exit $rc)"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+a = f.attrs
+sides = np.diff(f["cells/offset"][()])
+nq = f["target/quadrilaterals"][()]
+assert a["target_reached"] == 1 and a["target_max_quads"] == 0
+assert np.count_nonzero(sides == 4) == 0 == nq[-1], (sides, nq)
+assert abs(a["d"] - 0.45) <= 0.1 and len(nq) == a["target_attempts"] == len(f["target/quadrilaterals_quench"])
+# every earlier attempt failed the d tolerance or had quadrilaterals, and at least one
+# of them met the tolerance (else the option was not exercised)
+dd = np.abs(f["target/d"][:-1] - 0.45) <= 0.1
+assert np.all(~dd | (nq[:-1] > 0)) and np.any(dd), (f["target/d"][()], nq)
 PYEOF
 
 # hex preset
