@@ -46,6 +46,9 @@ static const char usage_text[] =
     "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
     "  --max-quads N        with --target-d: accept only samples with at most N\n"
     "                       quadrilaterals (default: any number)\n"
+    "  --quench-quads-limit M  with --max-quads: do not relax an attempt that has more\n"
+    "                       than M quadrilaterals at the end of its quench (faster;\n"
+    "                       default: relax every attempt)\n"
     "Run control:\n"
     "  --seed S             seed of the random generator (1)\n"
     "  --rng KIND           xoshiro256ss-x8 (8 interleaved streams, SIMD; default) |\n"
@@ -70,6 +73,7 @@ typedef struct config {
     double target_d, d_tol;
     long target_max;
     long max_quads; /* accepted quadrilaterals with --target-d (-1: any) */
+    long quench_quads_limit; /* attempts with more after their quench are not relaxed (-1: none) */
     const char *out, *checkpoint, *resume;
     double ck_interval;
     int progress, quiet;
@@ -158,7 +162,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         static const char *const with_value[] = {
             "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
             "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
-            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--checkpoint", "--checkpoint-interval",
+            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--quench-quads-limit", "--checkpoint", "--checkpoint-interval",
             "--resume", "--history-interval", "--quench-seed", "--rng", NULL};
         int known = 0;
         for (int k = 0; with_value[k]; k++)
@@ -201,6 +205,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         } else if (!strcmp(a, "--d-tolerance")) c->d_tol = positive(a, val);
         else if (!strcmp(a, "--target-max-attempts")) c->target_max = integer(a, val, 1, 10000);
         else if (!strcmp(a, "--max-quads")) c->max_quads = integer(a, val, 0, 1000000000L);
+        else if (!strcmp(a, "--quench-quads-limit")) c->quench_quads_limit = integer(a, val, 0, 1000000000L);
         else if (!strcmp(a, "--checkpoint")) c->checkpoint = val;
         else if (!strcmp(a, "--checkpoint-interval")) c->ck_interval = positive(a, val);
         else if (!strcmp(a, "--history-interval")) c->par.history_interval = positive(a, val);
@@ -222,6 +227,7 @@ static void config_default(config *c)
     c->d_tol = 0.005;
     c->target_max = 30;
     c->max_quads = -1;
+    c->quench_quads_limit = -1;
     c->ck_interval = 50.0;
 }
 
@@ -240,6 +246,9 @@ static void parse_run(int argc, char **argv, config *c)
     if (ev_integrate_params_check(&c->par)) bad("%s", ev_error_message());
     if (!isnan(c->target_d) && !strcmp(c->preset, "hex")) bad("--target-d needs a disordered protocol, not --preset hex");
     if (isnan(c->target_d) && c->max_quads >= 0) bad("--max-quads needs --target-d");
+    if (c->quench_quads_limit >= 0 && c->quench_quads_limit < c->max_quads)
+        bad("--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->quench_quads_limit, c->max_quads);
+    if (c->quench_quads_limit >= 0 && c->max_quads < 0) bad("--quench-quads-limit needs --max-quads");
     if (!isnan(c->target_d) && c->checkpoint) bad("--target-d cannot be combined with --checkpoint");
     if (!strcmp(c->preset, "hex") && c->checkpoint) bad("--preset hex has nothing to checkpoint");
 }
@@ -313,6 +322,7 @@ static int write_params(hid_t f, const config *c)
     if (!st) st = ev_h5_attr_write_double(f, "d_tolerance", c->d_tol);
     if (!st) st = ev_h5_attr_write_int(f, "target_max_attempts", c->target_max);
     if (!st) st = ev_h5_attr_write_int(f, "target_max_quads", c->max_quads);
+    if (!st) st = ev_h5_attr_write_int(f, "target_quench_quads_limit", c->quench_quads_limit);
     if (!st) st = ev_h5_attr_write_string(f, "rng", ev_ou_rng_kind_name(p->rng));
     return st;
 }
@@ -560,6 +570,20 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
             break;
         }
         int quads_quench = ev_tissue_count_sided(trial->t, 4);
+        if (c->quench_quads_limit >= 0 && quads_quench > c->quench_quads_limit) {
+            /* not relaxed: recorded with d = NaN and -1 quadrilaterals; the rate stays */
+            tl->rate[tl->n] = rate;
+            tl->seed[tl->n] = reseed ? (int64_t)qs : -1;
+            tl->d[tl->n] = NAN;
+            tl->quads[tl->n] = -1;
+            tl->quads_quench[tl->n] = quads_quench;
+            tl->n++;
+            if (!c->quiet)
+                fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g: %d quadrilaterals after the quench, not relaxed\n",
+                        pr->enabled ? "\n" : "", prog, D, k + 1, rate, quads_quench);
+            ev_integrate_free(trial);
+            continue;
+        }
         if ((st = run(trial, c, pr, argc, argv, -1, label)) || (st = ev_integrate_finish(trial))) {
             ev_integrate_free(trial);
             break;
@@ -611,6 +635,9 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
         ev_integrate_free(best);
         return st;
     }
+    if (!best)
+        return ev_error_set(EV_ENOCONV, "target d = %.4f: all %zu attempts had more than %ld quadrilaterals after the quench (none relaxed)",
+                            D, tl->n, c->quench_quads_limit);
     *best_out = best;
     return EV_OK;
 }

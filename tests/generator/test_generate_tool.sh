@@ -25,6 +25,7 @@ SMALL="--nx 8 --ny 8 --melt-time 20 --quench-rate 0.2 --relax-time 10 --seed 3 -
 for args in "--nx abc -o x.h5" "--ny 7 -o x.h5" "--dt -1 -o x.h5" "--bogus -o x.h5" "--preset d0.9 -o x.h5" \
             "--t1-length 0.5 -o x.h5" "--t1-tension maybe -o x.h5" "--quench-rate 0 -o x.h5" "--nx 8" \
             "--sigma nan -o x.h5" "--target-d 1.5 -o x.h5" "--max-quads 0 -o x.h5" "--target-d 0.3 --max-quads -1 -o x.h5" \
+            "--target-d 0.3 --quench-quads-limit 1 -o x.h5" "--target-d 0.3 --max-quads 2 --quench-quads-limit 1 -o x.h5" \
             "--resume ck.h5 --nx 4 -o x.h5" "-o"; do
     # shellcheck disable=SC2086
     "$GEN" $args > out.txt 2> err.txt
@@ -155,6 +156,21 @@ assert abs(a["d"] - 0.45) <= 0.1 and len(nq) == a["target_attempts"] == len(f["t
 # of them met the tolerance (else the option was not exercised)
 dd = np.abs(f["target/d"][:-1] - 0.45) <= 0.1
 assert np.all(~dd | (nq[:-1] > 0)) and np.any(dd), (f["target/d"][()], nq)
+PYEOF
+# ... with --quench-quads-limit 1: the first attempt (2 quadrilaterals after its quench) is
+# not relaxed (recorded with d = NaN, -1 quadrilaterals); the next seed at the same rate is
+"$GEN" --nx 8 --ny 8 --melt-time 20 --relax-time 10 --seed 4 --quiet --target-d 0.45 --d-tolerance 0.1 \
+    --max-quads 0 --quench-quads-limit 1 --target-max-attempts 12 -o ql.h5
+rc=$?
+$PY - ql.h5 <<'PYEOF' && [ $rc -eq 0 ] && ok "target-d --quench-quads-limit 1 (exit $rc)" || bad "target-d --quench-quads-limit 1 (exit $rc)"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+nq, nqq, d = f["target/quadrilaterals"][()], f["target/quadrilaterals_quench"][()], f["target/d"][()]
+skipped = nqq > 1
+assert f.attrs["target_quench_quads_limit"] == 1 and f.attrs["target_reached"] == 1
+assert skipped[0] and np.all(np.isnan(d[skipped])) and np.all(nq[skipped] == -1), (d, nq, nqq)
+assert not skipped[-1] and nq[-1] == 0 and np.count_nonzero(np.diff(f["cells/offset"][()]) == 4) == 0
+assert f["target/quench_rate"][1] == f["target/quench_rate"][0]  # the rate stays after a skipped attempt
 PYEOF
 
 # hex preset
