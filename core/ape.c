@@ -27,11 +27,14 @@
  * a T1 changes side counts by +-1, so most T1s fit in place. */
 #define SIDE_SLACK 1
 
-/* Offset of side j of cell c in the side table (x entry; y at +4, l at +8). */
-static inline int side_offset(const ev_ape_work *w, int c, int j) { return w->boff[c >> 2] + j * 12 + (c & 3); }
+/* Position of side j of cell c in the side table. */
+static inline int side_offset(const ev_ape_work *w, int c, int j) { return w->boff[c >> 2] + j * 4 + (c & 3); }
 
 /* Rows (sides) that block b of the table has room for. */
-static inline int block_cap(const ev_ape_work *w, int b) { return (w->boff[b + 1] - w->boff[b]) / 12; }
+static inline int block_cap(const ev_ape_work *w, int b) { return (w->boff[b + 1] - w->boff[b]) / 4; }
+
+/* Row of the side entries that holds zeros (cell sides beyond cell_n). */
+static inline int zero_row(const ev_ape_work *w) { return 2 * w->ne; }
 
 static inline int nblocks(int nc) { return (nc + 3) / 4; }
 
@@ -52,17 +55,17 @@ static inline double min_image1(double x, double L)
     return x;
 }
 
-/* Side-table entries of edge e: (d, l) for its left cell, (-d, l) for its right. */
+/* Side entries of edge e: (d, l) for its left cell, (-d, l) for its right
+ * (their fourth doubles stay zero). */
 static inline void side_store(ev_ape_work *w, int e, double dx, double dy, double l)
 {
-    double *s = w->side;
-    ptrdiff_t qp = w->slot[2 * e], qn = w->slot[2 * e + 1];
-    s[qp] = dx;
-    s[qp + 4] = dy;
-    s[qp + 8] = l;
-    s[qn] = -dx;
-    s[qn + 4] = -dy;
-    s[qn + 8] = l;
+    double *r = w->es + 8 * (size_t)e;
+    r[0] = dx;
+    r[1] = dy;
+    r[2] = l;
+    r[4] = -dx;
+    r[5] = -dy;
+    r[6] = l;
 }
 
 void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, int e)
@@ -77,17 +80,18 @@ void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, in
     side_store(w, e, dx, dy, l);
 }
 
-/* Area and perimeter of cell c from its side-table row. */
+/* Area and perimeter of cell c from its side entries. */
 static inline void cell1(const ev_ape_work *w, int c, int n)
 {
-    const double *s = w->side + side_offset(w, c, 0);
+    const int *q = w->sidx + side_offset(w, c, 0);
     double X = 0.0, Y = 0.0, A = 0.0, P = 0.0;
-    for (int j = 0; j < n; j++, s += 12) {
-        double sx = s[0], sy = s[4];
+    for (int j = 0; j < n; j++, q += 4) {
+        const double *s = w->es + 4 * (size_t)*q;
+        double sx = s[0], sy = s[1];
         A += X * sy - Y * sx;
         X += sx;
         Y += sy;
-        P += s[8];
+        P += s[2];
     }
     w->area[c] = 0.5 * A;
     w->perim[c] = P;
@@ -173,23 +177,15 @@ static inline __m128d min_image2(__m128d d, __m128d L, __m128d H, __m128d NH, __
     return d;
 }
 
-/* Side-table entries of edge e from lane `hi` of a length pair. */
-static inline void side_store2(double *s, const ptrdiff_t *slot, int e, __m128d d, __m128d l, int hi)
+/* Side entries of edge e from (dx, dy) and lane `hi` of a length pair. */
+static inline void side_store2(double *es, int e, __m128d d, __m128d l, int hi)
 {
-    const __m128d sign = _mm_set1_pd(-0.0);
-    ptrdiff_t qp = slot[2 * e], qn = slot[2 * e + 1];
-    __m128d nd = _mm_xor_pd(d, sign);
-    _mm_storel_pd(s + qp, d);
-    _mm_storeh_pd(s + qp + 4, d);
-    _mm_storel_pd(s + qn, nd);
-    _mm_storeh_pd(s + qn + 4, nd);
-    if (hi) {
-        _mm_storeh_pd(s + qp + 8, l);
-        _mm_storeh_pd(s + qn + 8, l);
-    } else {
-        _mm_storel_pd(s + qp + 8, l);
-        _mm_storel_pd(s + qn + 8, l);
-    }
+    double *r = es + 8 * (size_t)e;
+    __m128d ll = hi ? _mm_unpackhi_pd(l, l) : _mm_unpacklo_pd(l, l);
+    _mm_storeu_pd(r, d);
+    _mm_storel_pd(r + 2, ll);
+    _mm_storeu_pd(r + 4, _mm_xor_pd(d, _mm_set1_pd(-0.0)));
+    _mm_storel_pd(r + 6, ll);
 }
 
 /* Append the edges in [e0, e1) with len < lth to the list. */
@@ -207,8 +203,7 @@ static int edges_sse2(const ev_tissue *t, const double *p, ev_ape_work *w, doubl
     const __m128d L = _mm_loadu_pd(t->box), H = _mm_mul_pd(_mm_set1_pd(0.5), L);
     const __m128d NH = _mm_sub_pd(_mm_setzero_pd(), H), NL = _mm_sub_pd(_mm_setzero_pd(), L);
     const __m128d LT = _mm_set1_pd(lth);
-    double *restrict d = w->d, *restrict len = w->len, *restrict side = w->side;
-    const ptrdiff_t *restrict slot = w->slot;
+    double *restrict d = w->d, *restrict len = w->len, *restrict es = w->es;
     int e = 0, ns = *nshort, ne = t->ne;
     unsigned m = 0;
     for (; e + 1 < ne; e += 2) {
@@ -222,8 +217,8 @@ static int edges_sse2(const ev_tissue *t, const double *p, ev_ape_work *w, doubl
         _mm_storeu_pd(d + 2 * e, d0);
         _mm_storeu_pd(d + 2 * e + 2, d1);
         _mm_storeu_pd(len + e, l);
-        side_store2(side, slot, e, d0, l, 0);
-        side_store2(side, slot, e + 1, d1, l, 1);
+        side_store2(es, e, d0, l, 0);
+        side_store2(es, e + 1, d1, l, 1);
         m |= (unsigned)_mm_movemask_pd(_mm_cmplt_pd(l, LT)) << (e & 31);
         if ((e & 31) == 30 && m) { /* short edges among the last 32 */
             if (shortlist) ns = list_short(len, e - 30, e + 2, lth, shortlist, ns);
@@ -240,16 +235,19 @@ static int cells_sse2(const ev_tissue *t, ev_ape_work *w)
 {
     const __m128d half = _mm_set1_pd(0.5);
     int c = 0;
+    const double *es = w->es;
     for (; c + 1 < t->nc; c += 2) {
         int n0 = t->cell_n[c], n1 = t->cell_n[c + 1], n = n0 > n1 ? n0 : n1;
-        const double *s = w->side + side_offset(w, c, 0);
+        const int *q = w->sidx + side_offset(w, c, 0);
         __m128d X = _mm_setzero_pd(), Y = X, A = X, P = X;
-        for (int j = 0; j < n; j++, s += 12) {
-            __m128d sx = _mm_loadu_pd(s), sy = _mm_loadu_pd(s + 4);
+        for (int j = 0; j < n; j++, q += 4) {
+            const double *r0 = es + 4 * (size_t)q[0], *r1 = es + 4 * (size_t)q[1];
+            __m128d v0 = _mm_loadu_pd(r0), v1 = _mm_loadu_pd(r1);
+            __m128d sx = _mm_unpacklo_pd(v0, v1), sy = _mm_unpackhi_pd(v0, v1);
             A = _mm_add_pd(A, _mm_sub_pd(_mm_mul_pd(X, sy), _mm_mul_pd(Y, sx)));
             X = _mm_add_pd(X, sx);
             Y = _mm_add_pd(Y, sy);
-            P = _mm_add_pd(P, _mm_loadu_pd(s + 8));
+            P = _mm_add_pd(P, _mm_unpacklo_pd(_mm_load_sd(r0 + 2), _mm_load_sd(r1 + 2)));
         }
         _mm_storeu_pd(w->area + c, _mm_mul_pd(half, A));
         _mm_storeu_pd(w->perim + c, P); /* no ap: only the AVX2 passes, which run together, use it */
@@ -332,8 +330,7 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
     const __m256d L = _mm256_setr_pd(t->box[0], t->box[1], t->box[0], t->box[1]);
     const __m256d H = _mm256_mul_pd(_mm256_set1_pd(0.5), L), zero = _mm256_setzero_pd();
     const __m256d NH = _mm256_sub_pd(zero, H), NL = _mm256_sub_pd(zero, L), LT = _mm256_set1_pd(lth);
-    double *restrict d = w->d, *restrict len = w->len, *restrict side = w->side;
-    const ptrdiff_t *restrict slot = w->slot;
+    double *restrict d = w->d, *restrict len = w->len, *restrict es = w->es;
     int e = 0, ns = *nshort, ne = t->ne;
     for (; e + 3 < ne; e += 4) {
         const ptrdiff_t *v = ev + 2 * e;
@@ -354,26 +351,19 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
         __m256d q = _mm256_hadd_pd(_mm256_mul_pd(D[0], D[0]), _mm256_mul_pd(D[1], D[1])); /* l0 l2 l1 l3 squared */
         __m256d l = _mm256_permute4x64_pd(_mm256_sqrt_pd(q), 0xd8);
         _mm256_storeu_pd(len + e, l);
-        /* side-table entries straight from the registers: (x, y) of edges
-         * 0..3, their negations (sign flip) and the lengths */
-        const __m128d sign = _mm_set1_pd(-0.0);
+        /* side entries straight from the registers, contiguous for the four
+         * edges: (x, y, l, 0) and (-x, -y, l, 0) of each */
+        const __m256d sign = _mm256_setr_pd(-0.0, -0.0, 0.0, 0.0);
         const __m128d dv[4] = {_mm256_castpd256_pd128(D[0]), _mm256_extractf128_pd(D[0], 1), _mm256_castpd256_pd128(D[1]),
                                _mm256_extractf128_pd(D[1], 1)};
         const __m128d lv[2] = {_mm256_castpd256_pd128(l), _mm256_extractf128_pd(l, 1)};
-        for (int i = 0; i < 4; i++) {
-            ptrdiff_t qp = slot[2 * (e + i)], qn = slot[2 * (e + i) + 1];
-            __m128d nd = _mm_xor_pd(dv[i], sign);
-            _mm_storel_pd(side + qp, dv[i]);
-            _mm_storeh_pd(side + qp + 4, dv[i]);
-            _mm_storel_pd(side + qn, nd);
-            _mm_storeh_pd(side + qn + 4, nd);
-            if (i & 1) {
-                _mm_storeh_pd(side + qp + 8, lv[i >> 1]);
-                _mm_storeh_pd(side + qn + 8, lv[i >> 1]);
-            } else {
-                _mm_storel_pd(side + qp + 8, lv[i >> 1]);
-                _mm_storel_pd(side + qn + 8, lv[i >> 1]);
-            }
+        const __m128d z = _mm_setzero_pd();
+        double *r = es + 8 * (size_t)e;
+        for (int i = 0; i < 4; i++, r += 8) {
+            __m128d l0 = (i & 1) ? _mm_unpackhi_pd(lv[i >> 1], z) : _mm_unpacklo_pd(lv[i >> 1], z);
+            __m256d row = _mm256_insertf128_pd(_mm256_castpd128_pd256(dv[i]), l0, 1);
+            _mm256_storeu_pd(r, row);
+            _mm256_storeu_pd(r + 4, _mm256_xor_pd(row, sign));
         }
         int m = _mm256_movemask_pd(_mm256_cmp_pd(l, LT, _CMP_LT_OQ));
         if (__builtin_expect(m, 0) && shortlist)
@@ -388,18 +378,24 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
 AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
 {
     const __m256d half = _mm256_set1_pd(0.5);
+    const double *es = w->es;
     int c = 0;
     for (; c + 3 < t->nc; c += 4) {
         const int *cn = t->cell_n + c;
         int n01 = cn[0] > cn[1] ? cn[0] : cn[1], n23 = cn[2] > cn[3] ? cn[2] : cn[3], n = n01 > n23 ? n01 : n23;
-        const double *s = w->side + side_offset(w, c, 0);
+        const int *q = w->sidx + side_offset(w, c, 0);
         __m256d X = _mm256_setzero_pd(), Y = X, A = X, P = X;
-        for (int j = 0; j < n; j++, s += 12) {
-            __m256d sx = _mm256_loadu_pd(s), sy = _mm256_loadu_pd(s + 4);
+        for (int j = 0; j < n; j++, q += 4) {
+            /* rows (x, y, l, 0) of the four cells' side j, transposed */
+            __m256d r0 = _mm256_loadu_pd(es + 4 * (size_t)q[0]), r1 = _mm256_loadu_pd(es + 4 * (size_t)q[1]);
+            __m256d r2 = _mm256_loadu_pd(es + 4 * (size_t)q[2]), r3 = _mm256_loadu_pd(es + 4 * (size_t)q[3]);
+            __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1); /* x0 x1 l0 l1, y0 y1 . . */
+            __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+            __m256d sx = _mm256_permute2f128_pd(t0, t2, 0x20), sy = _mm256_permute2f128_pd(t1, t3, 0x20);
             A = _mm256_add_pd(A, _mm256_sub_pd(_mm256_mul_pd(X, sy), _mm256_mul_pd(Y, sx)));
             X = _mm256_add_pd(X, sx);
             Y = _mm256_add_pd(Y, sy);
-            P = _mm256_add_pd(P, _mm256_loadu_pd(s + 8));
+            P = _mm256_add_pd(P, _mm256_permute2f128_pd(t0, t2, 0x31));
         }
         A = _mm256_mul_pd(half, A);
         _mm256_storeu_pd(w->area + c, A);
@@ -619,11 +615,11 @@ ev_ape_work *ev_ape_work_alloc(int ne, int nc)
     w->perim = calloc(nc4 + 1, sizeof *w->perim);
     w->ap = calloc(2 * nc4 + 2, sizeof *w->ap);
     w->boff = calloc((size_t)nblocks(nc) + 1, sizeof *w->boff); /* side table: by ev_ape_work_bind */
-    w->slot = calloc((size_t)ne * 2 + 1, sizeof *w->slot);
+    w->es = calloc(8 * (size_t)ne + 4, sizeof *w->es);           /* row 2 ne: the zero row */
     w->pv = calloc((size_t)ne * 2 + 1, sizeof *w->pv);
     w->contrib = calloc((size_t)ne * 4 + 4, sizeof *w->contrib);
     w->vh = calloc((size_t)ne * 2 + 1, sizeof *w->vh);
-    if (!w->d || !w->len || !w->area || !w->perim || !w->ap || !w->boff || !w->slot || !w->pv || !w->contrib || !w->vh) goto fail;
+    if (!w->d || !w->len || !w->area || !w->perim || !w->ap || !w->boff || !w->es || !w->pv || !w->contrib || !w->vh) goto fail;
     return w;
 fail:
     ev_ape_work_free(w);
@@ -639,9 +635,9 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w->area);
     free(w->perim);
     free(w->ap);
-    free(w->side);
+    free(w->sidx);
     free(w->boff);
-    free(w->slot);
+    free(w->es);
     free(w->pv);
     free(w->contrib);
     free(w->vh_off);
@@ -649,22 +645,19 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w);
 }
 
-/* Slots of cell c's sides; its side-table rows beyond its sides (up to its
- * block's capacity) cleared. Requires cell_n[c] <= block_cap(w, c / 4). */
-static void set_slots(ev_ape_work *w, const ev_tissue *t, int c)
+/* Side-table rows of cell c: its sides' entries (2 e for the left cell of
+ * edge e, 2 e + 1 for the right), the zero row beyond them (up to its
+ * block's capacity). Requires cell_n[c] <= block_cap(w, c / 4). */
+static void set_sides(ev_ape_work *w, const ev_tissue *t, int c)
 {
     int n = t->cell_n[c], cap = block_cap(w, c >> 2);
     const int *ce = t->cell_e + (size_t)c * S;
-    for (int j = 0; j < cap; j++) {
-        int q = side_offset(w, c, j);
-        if (j < n) w->slot[2 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 1)] = q;
-        else w->side[q] = w->side[q + 4] = w->side[q + 8] = 0.0;
-    }
+    for (int j = 0; j < cap; j++)
+        w->sidx[side_offset(w, c, j)] = j < n ? 2 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 1) : zero_row(w);
 }
 
 /* Lay the side table out for t's current side counts (block b gets
- * min(largest cell_n in b + SIDE_SLACK, EV_MAX_SIDES) rows), clear it and
- * derive every slot. The entries are left to the caller. */
+ * min(largest cell_n in b + SIDE_SLACK, EV_MAX_SIDES) rows) and fill it. */
 static int layout(ev_ape_work *w, const ev_tissue *t)
 {
     int nb = nblocks(t->nc);
@@ -675,19 +668,19 @@ static int layout(ev_ape_work *w, const ev_tissue *t)
             if (t->cell_n[c] > m) m = t->cell_n[c];
         m += SIDE_SLACK;
         if (m > S) m = S;
-        if (w->boff[b] > INT_MAX - 12 * m)
+        if (w->boff[b] > INT_MAX - 4 * m)
             return ev_error_set(EV_ENOMEM, "APE side table too large (%d cells)", t->nc);
-        w->boff[b + 1] = w->boff[b] + 12 * m;
+        w->boff[b + 1] = w->boff[b] + 4 * m;
     }
     size_t need = (size_t)w->boff[nb] + 1;
-    if (need > w->side_n) {
-        double *s = realloc(w->side, need * sizeof *s);
+    if (need > w->sidx_n) {
+        int *s = realloc(w->sidx, need * sizeof *s);
         if (!s) return ev_error_set(EV_ENOMEM, "out of memory for the APE side table (%d cells)", t->nc);
-        w->side = s;
-        w->side_n = need;
+        w->sidx = s;
+        w->sidx_n = need;
     }
-    memset(w->side, 0, need * sizeof *w->side);
-    for (int c = 0; c < t->nc; c++) set_slots(w, t, c);
+    for (size_t i = 0; i < need; i++) w->sidx[i] = zero_row(w);
+    for (int c = 0; c < t->nc; c++) set_sides(w, t, c);
     w->layouts++;
     return EV_OK;
 }
@@ -695,21 +688,8 @@ static int layout(ev_ape_work *w, const ev_tissue *t)
 int ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells)
 {
     for (int i = 0; i < ncells; i++)
-        if (t->cell_n[cells[i]] > block_cap(w, cells[i] >> 2)) { /* no room: lay out anew */
-            int st = layout(w, t);
-            if (st) return st;
-            for (int e = 0; e < t->ne; e++) side_store(w, e, w->d[2 * e], w->d[2 * e + 1], w->len[e]);
-            return EV_OK;
-        }
-    /* all slots first: an edge's entries go to both of its cells */
-    for (int i = 0; i < ncells; i++) set_slots(w, t, cells[i]);
-    for (int i = 0; i < ncells; i++) {
-        const int *ce = t->cell_e + (size_t)cells[i] * S;
-        for (int j = 0; j < t->cell_n[cells[i]]; j++) {
-            int e = ce[j];
-            side_store(w, e, w->d[2 * e], w->d[2 * e + 1], w->len[e]);
-        }
-    }
+        if (t->cell_n[cells[i]] > block_cap(w, cells[i] >> 2)) return layout(w, t); /* no room: lay out anew */
+    for (int i = 0; i < ncells; i++) set_sides(w, t, cells[i]);
     return EV_OK;
 }
 
@@ -756,7 +736,7 @@ int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t)
     }
     if (w->vh_off[t->nv] != 2 * t->ne)
         return ev_error_set(EV_ETOPOLOGY, "vertex degrees add up to %d, not twice the %d edges", w->vh_off[t->nv], t->ne);
-    int st = layout(w, t); /* entries: by the edge pass */
+    int st = layout(w, t); /* the entries: by the edge pass */
     if (st) return st;
     for (int v = 0; v < t->nv; v++) ev_ape_work_rebind_vertices(w, t, &v, 1);
     return EV_OK;

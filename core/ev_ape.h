@@ -9,11 +9,11 @@
  *
  * The evaluation is organised in four passes over contiguous arrays:
  *   1. edges: d_e = minimg(r_head - r_tail), l_e = |d_e|; each edge also
- *      writes (d_e, l_e) into the side slot of its left cell and (-d_e, l_e)
- *      into that of its right cell (the cell-side table below);
+ *      writes the side entries (d_e, l_e) for its left cell and (-d_e, l_e)
+ *      for its right cell (below);
  *   2. cells: areas (shoelace on the cumulated side vectors, from the cell's
- *      first vertex) and perimeters (sums of l_e) from the side table, four
- *      cells side by side;
+ *      first vertex) and perimeters (sums of l_e) from the side entries that
+ *      the cell-side table lists, four cells side by side;
  *   3. edges: with c_k = 2 kA (A_k - 1) and
  *      T_e = dgamma_e + 2 (P_L - P0) + 2 (P_R - P0) (L, R = cells left and
  *      right of e), u_e = d_e / l_e and rot(d) = (d_y, -d_x), the edge's
@@ -29,22 +29,24 @@
  * kernels (SSE2 on x86-64, AVX2 where the processor has it, AVX-512 for pass 3) and the scalar
  * ones give the same bits.
  *
- * Cell-side table (layout contract): cells go in blocks of four (block
- * b = c / 4 holds cells 4b .. 4b+3); block b owns rows j = 0 .. cap_b - 1
- * of 12 doubles each, starting at boff[b] (cap_b = (boff[b+1] - boff[b]) / 12):
- *     side[boff[c/4] + 12 j + 4 q + c%4],  q = 0, 1, 2 for x, y, length
- * of side j (vertex j -> j+1) of cell c; zero for j >= cell_n[c]. Every
- * cell of block b has cell_n <= cap_b; cap_b is the largest side count in
- * the block plus one spare row when the table is laid out (at most
- * EV_MAX_SIDES), so the table is ~1/4 of a fixed-stride one. slot[2e] /
- * slot[2e+1] give the offsets (q = 0) of edge e's entries for its left /
- * right cell; the entries of edge e always equal (d_e, len_e) / (-d_e,
- * len_e). All of it, and the per-vertex incidence lists (vh_off, vh), are
- * derived from the tissue's edge arrays by ev_ape_work_bind and repaired
- * after a T1 by ev_ape_work_rebind_cells / _vertices; when a T1 gives a
- * cell more sides than its block has rows, the whole table is laid out
- * anew (O(N), rare) and refilled from d and len. The layout moves entries
- * but no arithmetic: the results are the same bits for any layout.
+ * Cell-side table (layout contract). Side entries: es[2e] = (d_e, len_e, 0)
+ * and es[2e + 1] = (-d_e, len_e, 0), four doubles each, written by the edge
+ * passes (contiguous stores), the row es[2 ne] (ne: the workspace's edge
+ * capacity) all zero. Cells go in blocks of four (block b = c / 4 holds
+ * cells 4b .. 4b+3); block b owns rows j = 0 .. cap_b - 1 of 4 ints each,
+ * starting at boff[b] (cap_b = (boff[b+1] - boff[b]) / 4):
+ *     sidx[boff[c/4] + 4 j + c%4]
+ * is the entry row of side j (vertex j -> j+1) of cell c (2e when c is edge
+ * e's left cell, 2e + 1 when its right), the zero row for j >= cell_n[c].
+ * The cell passes read four cells' side j together. Every cell of block b
+ * has cell_n <= cap_b; cap_b is the largest side count in the block plus
+ * one spare row when the table is laid out (at most EV_MAX_SIDES). The
+ * table depends on the topology only; it and the per-vertex incidence lists
+ * (vh_off, vh) are derived from the tissue's edge arrays by
+ * ev_ape_work_bind and repaired after a T1 by ev_ape_work_rebind_cells /
+ * _vertices; when a T1 gives a cell more sides than its block has rows, the
+ * whole table is laid out anew (O(N), rare). The layout moves no arithmetic:
+ * the results are the same bits for any layout.
  *
  * Requires the tissue's derived edge arrays (ev_tissue_build_edges). Arrays:
  * d[ne][2], len[ne], area[nc], perim[nc], grad[nv][2], tension[ne] (NULL = 0). */
@@ -72,11 +74,11 @@ typedef struct ev_ape_work {
     double *perim;    /* [nc] cell perimeters */
     double *ap;       /* [nc][2] (area, perim) again, interleaved for the AVX2/AVX-512 contribution
                          passes; written by the AVX2 cell pass and the scalar one (SSE2 path: unused) */
-    double *side;     /* cell-side table (see above): boff[nblocks] (+1) doubles in use */
-    size_t side_n;    /* doubles allocated in side */
-    int *boff;        /* [nblocks(nc) + 1] first double of each block's rows in side */
+    double *es;       /* [2 ne + 1][4] side entries (see above) */
+    int *sidx;        /* cell-side table (see above): boff[nblocks] (+1) ints in use */
+    size_t sidx_n;    /* ints allocated in sidx */
+    int *boff;        /* [nblocks(nc) + 1] first int of each block's rows in sidx */
     long layouts;     /* times the side table was laid out (bind + T1 overflows) */
-    ptrdiff_t *slot;  /* [ne][2] offsets into side */
     ptrdiff_t *pv;    /* [ne][2] 2 * edge_v: offsets of each edge's end points in the positions */
     double *contrib;  /* [ne][4] gradient contributions: tail (x, y), head (x, y) */
     int *vh_off;      /* [nv + 1] start of each vertex's list in vh */
@@ -86,20 +88,21 @@ typedef struct ev_ape_work {
 ev_ape_work *ev_ape_work_alloc(int ne, int nc); /* NULL on failure (message set) */
 void ev_ape_work_free(ev_ape_work *w);          /* NULL is a no-op */
 
-/* Derive the side slots and vertex incidence lists from t (edges built) and
- * clear the side table. EV_EINVAL if w does not fit t, EV_ETOPOLOGY if an
- * edge has the same cell on both sides, EV_ENOMEM. */
+/* Derive the cell-side table and the vertex incidence lists from t (edges
+ * built); the side entries are written by the next edge pass. EV_EINVAL if
+ * w does not fit t, EV_ETOPOLOGY if an edge has the same cell on both sides,
+ * EV_ENOMEM. */
 int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t);
 /* After a topology change (T1) confined to the listed cells / vertices:
- * rebuild their slots (the side entries of those cells are rewritten from
- * w->d and w->len, the rest of each row cleared) / incidence lists. If a
- * listed cell no longer fits its block, the table is laid out anew and
- * refilled from w->d and w->len (EV_ENOMEM if it cannot grow; w is then
- * unusable until the next successful bind). */
+ * rebuild their rows of the cell-side table / their incidence lists (the
+ * side entries of the edges whose end points moved are the caller's: one
+ * ev_ape_edge_vector1 each). If a listed cell no longer fits its block, the
+ * table is laid out anew (EV_ENOMEM if it cannot grow; w is then unusable
+ * until the next successful bind). */
 int ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells);
 void ev_ape_work_rebind_vertices(ev_ape_work *w, const ev_tissue *t, const int *verts, int nverts);
 
-/* Pass 1 for all edges from positions p ([nv][2]): w->d, w->len, side table.
+/* Pass 1 for all edges from positions p ([nv][2]): w->d, w->len, side entries.
  * If shortlist is not NULL, the edges with l_e < lth are listed there in
  * increasing order and their number returned (0 otherwise). Exact minimum
  * image for any positions; fastest when positions are wrapped into the box. */
@@ -108,7 +111,7 @@ int ev_ape_edge_vectors(const ev_tissue *t, const double *p, ev_ape_work *w, dou
 /* Pass 1 for edge e only (after a local change). */
 void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, int e);
 
-/* Pass 2: w->area, w->perim from the side table. */
+/* Pass 2: w->area, w->perim from the side entries. */
 void ev_ape_cell_geometry(const ev_tissue *t, ev_ape_work *w);
 
 /* Energy from geometry already computed (tension may be NULL). */
