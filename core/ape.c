@@ -56,16 +56,16 @@ static inline double min_image1(double x, double L)
 }
 
 /* Side entries of edge e: (d, l) for its left cell, (-d, l) for its right
- * (their fourth doubles stay zero). */
+ * (their fourth doubles: l again, unused). */
 static inline void side_store(ev_ape_work *w, int e, double dx, double dy, double l)
 {
     double *r = w->es + 8 * (size_t)e;
     r[0] = dx;
     r[1] = dy;
-    r[2] = l;
+    r[2] = r[3] = l;
     r[4] = -dx;
     r[5] = -dy;
-    r[6] = l;
+    r[6] = r[7] = l;
 }
 
 void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, int e)
@@ -183,9 +183,9 @@ static inline void side_store2(double *es, int e, __m128d d, __m128d l, int hi)
     double *r = es + 8 * (size_t)e;
     __m128d ll = hi ? _mm_unpackhi_pd(l, l) : _mm_unpacklo_pd(l, l);
     _mm_storeu_pd(r, d);
-    _mm_storel_pd(r + 2, ll);
+    _mm_storeu_pd(r + 2, ll);
     _mm_storeu_pd(r + 4, _mm_xor_pd(d, _mm_set1_pd(-0.0)));
-    _mm_storel_pd(r + 6, ll);
+    _mm_storeu_pd(r + 6, ll);
 }
 
 /* Append the edges in [e0, e1) with len < lth to the list. */
@@ -352,16 +352,15 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
         __m256d l = _mm256_permute4x64_pd(_mm256_sqrt_pd(q), 0xd8);
         _mm256_storeu_pd(len + e, l);
         /* side entries straight from the registers, contiguous for the four
-         * edges: (x, y, l, 0) and (-x, -y, l, 0) of each */
+         * edges: (x, y, l, l) and (-x, -y, l, l) of each */
         const __m256d sign = _mm256_setr_pd(-0.0, -0.0, 0.0, 0.0);
         const __m128d dv[4] = {_mm256_castpd256_pd128(D[0]), _mm256_extractf128_pd(D[0], 1), _mm256_castpd256_pd128(D[1]),
                                _mm256_extractf128_pd(D[1], 1)};
         const __m128d lv[2] = {_mm256_castpd256_pd128(l), _mm256_extractf128_pd(l, 1)};
-        const __m128d z = _mm_setzero_pd();
         double *r = es + 8 * (size_t)e;
         for (int i = 0; i < 4; i++, r += 8) {
-            __m128d l0 = (i & 1) ? _mm_unpackhi_pd(lv[i >> 1], z) : _mm_unpacklo_pd(lv[i >> 1], z);
-            __m256d row = _mm256_insertf128_pd(_mm256_castpd128_pd256(dv[i]), l0, 1);
+            __m128d ll = (i & 1) ? _mm_unpackhi_pd(lv[i >> 1], lv[i >> 1]) : _mm_unpacklo_pd(lv[i >> 1], lv[i >> 1]);
+            __m256d row = _mm256_insertf128_pd(_mm256_castpd128_pd256(dv[i]), ll, 1);
             _mm256_storeu_pd(r, row);
             _mm256_storeu_pd(r + 4, _mm256_xor_pd(row, sign));
         }
@@ -386,7 +385,7 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
         const int *q = w->sidx + side_offset(w, c, 0);
         __m256d X = _mm256_setzero_pd(), Y = X, A = X, P = X;
         for (int j = 0; j < n; j++, q += 4) {
-            /* rows (x, y, l, 0) of the four cells' side j, transposed */
+            /* rows (x, y, l, .) of the four cells' side j, transposed */
             __m256d r0 = _mm256_loadu_pd(es + 4 * (size_t)q[0]), r1 = _mm256_loadu_pd(es + 4 * (size_t)q[1]);
             __m256d r2 = _mm256_loadu_pd(es + 4 * (size_t)q[2]), r3 = _mm256_loadu_pd(es + 4 * (size_t)q[3]);
             __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1); /* x0 x1 l0 l1, y0 y1 . . */

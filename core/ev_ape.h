@@ -29,10 +29,10 @@
  * kernels (SSE2 on x86-64, AVX2 where the processor has it, AVX-512 for pass 3) and the scalar
  * ones give the same bits.
  *
- * Cell-side table (layout contract). Side entries: es[2e] = (d_e, len_e, 0)
- * and es[2e + 1] = (-d_e, len_e, 0), four doubles each, written by the edge
- * passes (contiguous stores), the row es[2 ne] (ne: the workspace's edge
- * capacity) all zero. Cells go in blocks of four (block b = c / 4 holds
+ * Cell-side table (layout contract). Side entries: es[2e] = (d_e, len_e,
+ * len_e) and es[2e + 1] = (-d_e, len_e, len_e), four doubles each (the
+ * fourth unused), written by the edge passes (contiguous stores), the row
+ * es[2 ne] (ne: the workspace's edge capacity) all zero. Cells go in blocks of four (block b = c / 4 holds
  * cells 4b .. 4b+3); block b owns rows j = 0 .. cap_b - 1 of 4 ints each,
  * starting at boff[b] (cap_b = (boff[b+1] - boff[b]) / 4):
  *     sidx[boff[c/4] + 4 j + c%4]
