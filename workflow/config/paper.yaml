@@ -16,10 +16,12 @@ rerun_on_tool_change: false   # a rebuilt tool does not redo hours of sweeps (us
 
 tissues:
   # The reference samples of data/ (data/README.md): the quench rate and seed that --target-d found,
-  # which reproduce those files' datasets without the search.
-  d0.493: {preset: d0.493, nx: 32, ny: 32, t1_tension: negate, quench_rate: 0.37433827972510686, quench_seed: 3000010}
-  d0.437: {preset: d0.437, nx: 32, ny: 32, quench_rate: 0.342340436398248, quench_seed: 8000025}
-  d0.213: {preset: d0.213, nx: 32, ny: 32, quench_rate: 0.0017360490017612157, quench_seed: 8000025}
+  # and the random generator that made them, which reproduce those files' datasets without the
+  # search (checked for d0.493 with 0.3.0). Before 0.3.0 the rng key was missing: from 0.2.0 on
+  # (default generator xoshiro256ss-x8) these lines made other tissues than data/'s (d0.493: d = 0.500).
+  d0.493: {preset: d0.493, nx: 32, ny: 32, t1_tension: negate, quench_rate: 0.37433827972510686, quench_seed: 3000010, rng: xoshiro256ss}
+  d0.437: {preset: d0.437, nx: 32, ny: 32, quench_rate: 0.342340436398248, quench_seed: 8000025, rng: xoshiro256ss}
+  d0.213: {preset: d0.213, nx: 32, ny: 32, quench_rate: 0.0017360490017612157, quench_seed: 8000025, rng: xoshiro256ss}
   hex:    {preset: hex, nx: 32, ny: 32}
 levels: [d0.493, d0.437, d0.213]
 ordered: hex
