@@ -33,8 +33,8 @@ static inline int side_offset(const ev_ape_work *w, int c, int j) { return w->bo
 /* Rows (sides) that block b of the table has room for. */
 static inline int block_cap(const ev_ape_work *w, int b) { return (w->boff[b + 1] - w->boff[b]) / 4; }
 
-/* Row of the side entries that holds zeros (cell sides beyond cell_n). */
-static inline int zero_row(const ev_ape_work *w) { return 2 * w->ne; }
+/* Offset (in doubles) of the side entry that holds zeros (cell sides beyond cell_n). */
+static inline int zero_entry(const ev_ape_work *w) { return 8 * w->ne; }
 
 static inline int nblocks(int nc) { return (nc + 3) / 4; }
 
@@ -86,7 +86,7 @@ static inline void cell1(const ev_ape_work *w, int c, int n)
     const int *q = w->sidx + side_offset(w, c, 0);
     double X = 0.0, Y = 0.0, A = 0.0, P = 0.0;
     for (int j = 0; j < n; j++, q += 4) {
-        const double *s = w->es + 4 * (size_t)*q;
+        const double *s = w->es + *q;
         double sx = s[0], sy = s[1];
         A += X * sy - Y * sx;
         X += sx;
@@ -241,7 +241,7 @@ static int cells_sse2(const ev_tissue *t, ev_ape_work *w)
         const int *q = w->sidx + side_offset(w, c, 0);
         __m128d X = _mm_setzero_pd(), Y = X, A = X, P = X;
         for (int j = 0; j < n; j++, q += 4) {
-            const double *r0 = es + 4 * (size_t)q[0], *r1 = es + 4 * (size_t)q[1];
+            const double *r0 = es + q[0], *r1 = es + q[1];
             __m128d v0 = _mm_loadu_pd(r0), v1 = _mm_loadu_pd(r1);
             __m128d sx = _mm_unpacklo_pd(v0, v1), sy = _mm_unpackhi_pd(v0, v1);
             A = _mm_add_pd(A, _mm_sub_pd(_mm_mul_pd(X, sy), _mm_mul_pd(Y, sx)));
@@ -386,8 +386,8 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
         __m256d X = _mm256_setzero_pd(), Y = X, A = X, P = X;
         for (int j = 0; j < n; j++, q += 4) {
             /* rows (x, y, l, .) of the four cells' side j, transposed */
-            __m256d r0 = _mm256_loadu_pd(es + 4 * (size_t)q[0]), r1 = _mm256_loadu_pd(es + 4 * (size_t)q[1]);
-            __m256d r2 = _mm256_loadu_pd(es + 4 * (size_t)q[2]), r3 = _mm256_loadu_pd(es + 4 * (size_t)q[3]);
+            __m256d r0 = _mm256_loadu_pd(es + q[0]), r1 = _mm256_loadu_pd(es + q[1]);
+            __m256d r2 = _mm256_loadu_pd(es + q[2]), r3 = _mm256_loadu_pd(es + q[3]);
             __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1); /* x0 x1 l0 l1, y0 y1 . . */
             __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
             __m256d sx = _mm256_permute2f128_pd(t0, t2, 0x20), sy = _mm256_permute2f128_pd(t1, t3, 0x20);
@@ -604,7 +604,7 @@ void ev_ape_descend(const ev_tissue *t, const ev_ape_params *par, const double *
 ev_ape_work *ev_ape_work_alloc(int ne, int nc)
 {
     ev_ape_work *w = calloc(1, sizeof *w);
-    if (!w || ne < 0 || nc < 0) goto fail;
+    if (!w || ne < 0 || nc < 0 || ne > INT_MAX / 8 - 1) goto fail; /* side-entry offsets 8 ne fit an int */
     w->ne = ne;
     w->nc = nc;
     size_t nc4 = 4 * (size_t)nblocks(nc);
@@ -644,15 +644,15 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w);
 }
 
-/* Side-table rows of cell c: its sides' entries (2 e for the left cell of
- * edge e, 2 e + 1 for the right), the zero row beyond them (up to its
- * block's capacity). Requires cell_n[c] <= block_cap(w, c / 4). */
+/* Side-table rows of cell c: the offsets of its sides' entries (8 e for the
+ * left cell of edge e, 8 e + 4 for the right), the zero entry beyond them (up
+ * to its block's capacity). Requires cell_n[c] <= block_cap(w, c / 4). */
 static void set_sides(ev_ape_work *w, const ev_tissue *t, int c)
 {
     int n = t->cell_n[c], cap = block_cap(w, c >> 2);
     const int *ce = t->cell_e + (size_t)c * S;
     for (int j = 0; j < cap; j++)
-        w->sidx[side_offset(w, c, j)] = j < n ? 2 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 1) : zero_row(w);
+        w->sidx[side_offset(w, c, j)] = j < n ? 8 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 4) : zero_entry(w);
 }
 
 /* Lay the side table out for t's current side counts (block b gets
@@ -678,7 +678,7 @@ static int layout(ev_ape_work *w, const ev_tissue *t)
         w->sidx = s;
         w->sidx_n = need;
     }
-    for (size_t i = 0; i < need; i++) w->sidx[i] = zero_row(w);
+    for (size_t i = 0; i < need; i++) w->sidx[i] = zero_entry(w);
     for (int c = 0; c < t->nc; c++) set_sides(w, t, c);
     w->layouts++;
     return EV_OK;

@@ -36,8 +36,9 @@
  * cells 4b .. 4b+3); block b owns rows j = 0 .. cap_b - 1 of 4 ints each,
  * starting at boff[b] (cap_b = (boff[b+1] - boff[b]) / 4):
  *     sidx[boff[c/4] + 4 j + c%4]
- * is the entry row of side j (vertex j -> j+1) of cell c (2e when c is edge
- * e's left cell, 2e + 1 when its right), the zero row for j >= cell_n[c].
+ * is the offset in es (in doubles) of side j (vertex j -> j+1) of cell c:
+ * 8e when c is edge e's left cell, 8e + 4 when its right, 8 ne (the zero
+ * row) for j >= cell_n[c].
  * The cell passes read four cells' side j together. Every cell of block b
  * has cell_n <= cap_b; cap_b is the largest side count in the block plus
  * one spare row when the table is laid out (at most EV_MAX_SIDES). The
