@@ -97,6 +97,9 @@ double ev_tissue_disorder(const ev_tissue *t);
 /* Number of cells with exactly n sides (n = 4: quadrilaterals). */
 int ev_tissue_count_sided(const ev_tissue *t, int n);
 
+/* Length of the shortest edge (minimum image; edges built), INFINITY without edges. */
+double ev_tissue_min_side(const ev_tissue *t);
+
 /* Translate every position by (dx, dy) and wrap into [0, L). */
 void ev_tissue_translate(ev_tissue *t, double dx, double dy);
 

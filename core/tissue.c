@@ -271,6 +271,16 @@ int ev_tissue_count_sided(const ev_tissue *t, int n)
     return k;
 }
 
+double ev_tissue_min_side(const ev_tissue *t)
+{
+    double m = INFINITY, d[2];
+    for (int e = 0; e < t->ne; e++) {
+        double l = ev_edge_vector(t, e, t->pos, d);
+        if (l < m) m = l;
+    }
+    return m;
+}
+
 double ev_tissue_disorder(const ev_tissue *t)
 {
     if (t->nc == 0) return 0.0;

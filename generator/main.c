@@ -46,6 +46,8 @@ static const char usage_text[] =
     "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
     "  --max-quads N        with --target-d: accept only samples with at most N\n"
     "                       quadrilaterals (default: any number)\n"
+    "  --min-side L         with --target-d: accept only samples whose shortest side\n"
+    "                       is at least L (default 0: any)\n"
     "  --quench-quads-limit M  with --max-quads: do not relax an attempt that has more\n"
     "                       than M quadrilaterals at the end of its quench (faster;\n"
     "                       default: relax every attempt)\n"
@@ -74,6 +76,7 @@ typedef struct config {
     long target_max;
     long max_quads; /* accepted quadrilaterals with --target-d (-1: any) */
     long quench_quads_limit; /* attempts with more after their quench are not relaxed (-1: none) */
+    double min_side;         /* accepted shortest side with --target-d (0: any) */
     const char *out, *checkpoint, *resume;
     double ck_interval;
     int progress, quiet;
@@ -162,7 +165,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         static const char *const with_value[] = {
             "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
             "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
-            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--quench-quads-limit", "--checkpoint", "--checkpoint-interval",
+            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--quench-quads-limit", "--min-side", "--checkpoint", "--checkpoint-interval",
             "--resume", "--history-interval", "--quench-seed", "--rng", NULL};
         int known = 0;
         for (int k = 0; with_value[k]; k++)
@@ -206,6 +209,7 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         else if (!strcmp(a, "--target-max-attempts")) c->target_max = integer(a, val, 1, 10000);
         else if (!strcmp(a, "--max-quads")) c->max_quads = integer(a, val, 0, 1000000000L);
         else if (!strcmp(a, "--quench-quads-limit")) c->quench_quads_limit = integer(a, val, 0, 1000000000L);
+        else if (!strcmp(a, "--min-side")) c->min_side = positive(a, val);
         else if (!strcmp(a, "--checkpoint")) c->checkpoint = val;
         else if (!strcmp(a, "--checkpoint-interval")) c->ck_interval = positive(a, val);
         else if (!strcmp(a, "--history-interval")) c->par.history_interval = positive(a, val);
@@ -249,6 +253,7 @@ static void parse_run(int argc, char **argv, config *c)
     if (c->quench_quads_limit >= 0 && c->quench_quads_limit < c->max_quads)
         bad("--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->quench_quads_limit, c->max_quads);
     if (c->quench_quads_limit >= 0 && c->max_quads < 0) bad("--quench-quads-limit needs --max-quads");
+    if (isnan(c->target_d) && c->min_side > 0) bad("--min-side needs --target-d");
     if (!isnan(c->target_d) && c->checkpoint) bad("--target-d cannot be combined with --checkpoint");
     if (!strcmp(c->preset, "hex") && c->checkpoint) bad("--preset hex has nothing to checkpoint");
 }
@@ -293,6 +298,7 @@ typedef struct target_log {
     int64_t seed[10000];
     int64_t quads[10000];        /* quadrilaterals of each attempt's sample */
     int64_t quads_quench[10000]; /* ... at the end of its quench */
+    double min_side[10000];      /* shortest side of each attempt's sample (NaN: not relaxed) */
     int reached;
     size_t best; /* index of the attempt written */
 } target_log;
@@ -323,6 +329,7 @@ static int write_params(hid_t f, const config *c)
     if (!st) st = ev_h5_attr_write_int(f, "target_max_attempts", c->target_max);
     if (!st) st = ev_h5_attr_write_int(f, "target_max_quads", c->max_quads);
     if (!st) st = ev_h5_attr_write_int(f, "target_quench_quads_limit", c->quench_quads_limit);
+    if (!st) st = ev_h5_attr_write_double(f, "target_min_side", c->min_side);
     if (!st) st = ev_h5_attr_write_string(f, "rng", ev_ou_rng_kind_name(p->rng));
     return st;
 }
@@ -363,6 +370,7 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
         if (!st) st = ev_h5_write_double(f, "target/d", 1, &n, tl->d);
         if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals", 1, &n, tl->quads);
         if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals_quench", 1, &n, tl->quads_quench);
+        if (!st) st = ev_h5_write_double(f, "target/min_side", 1, &n, tl->min_side);
         if (!st) st = ev_h5_attr_write_int(f, "target_attempts", (int64_t)tl->n);
         if (!st) st = ev_h5_attr_write_int(f, "target_reached", tl->reached);
     }
@@ -577,6 +585,7 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
             tl->d[tl->n] = NAN;
             tl->quads[tl->n] = -1;
             tl->quads_quench[tl->n] = quads_quench;
+            tl->min_side[tl->n] = NAN;
             tl->n++;
             if (!c->quiet)
                 fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g: %d quadrilaterals after the quench, not relaxed\n",
@@ -590,18 +599,20 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
         }
         double d = ev_tissue_disorder(trial->t);
         int quads = ev_tissue_count_sided(trial->t, 4);
+        double lmin = ev_tissue_min_side(trial->t);
         tl->rate[tl->n] = rate;
         tl->seed[tl->n] = reseed ? (int64_t)qs : -1;
         tl->d[tl->n] = d;
         tl->quads[tl->n] = quads;
         tl->quads_quench[tl->n] = quads_quench;
+        tl->min_side[tl->n] = lmin;
         tl->n++;
         if (!c->quiet)
-            fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f, quadrilaterals: %d (%d after the quench)\n",
-                    pr->enabled ? "\n" : "", prog, D, k + 1, rate, d, quads, quads_quench);
-        /* an attempt with too many quadrilaterals ranks behind every one within the limit */
-        int quads_ok = c->max_quads < 0 || quads <= c->max_quads;
-        double err = fabs(d - D) + (quads_ok ? 0.0 : 2.0);
+            fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f, quadrilaterals: %d (%d after the quench), shortest side %.4g\n",
+                    pr->enabled ? "\n" : "", prog, D, k + 1, rate, d, quads, quads_quench, lmin);
+        /* an attempt with too many quadrilaterals or too short a side ranks behind every one within the limits */
+        int limits_ok = (c->max_quads < 0 || quads <= c->max_quads) && lmin >= c->min_side;
+        double err = fabs(d - D) + (limits_ok ? 0.0 : 2.0);
         if (err < best_err) {
             ev_integrate_free(best);
             best = trial;
@@ -610,7 +621,7 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
         } else {
             ev_integrate_free(trial);
         }
-        if (quads_ok && err <= c->d_tol) {
+        if (limits_ok && err <= c->d_tol) {
             tl->reached = 1;
             break;
         }
@@ -723,11 +734,13 @@ int main(int argc, char **argv)
         }
         summary(&c, best->t, best, ev_wall_time() - w0);
         if (!tl.reached) {
-            char quads[64] = "";
+            char quads[64] = "", side[64] = "";
             if (c.max_quads >= 0)
                 snprintf(quads, sizeof quads, " with at most %ld quadrilaterals", c.max_quads);
-            fprintf(stderr, "%s: target d = %.4f%s not reached within %ld attempts; wrote the closest sample (d = %.4f, %d quadrilaterals)\n",
-                    prog, c.target_d, quads, c.target_max, ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4));
+            if (c.min_side > 0) snprintf(side, sizeof side, "%s sides >= %g", quads[0] ? " and" : " with", c.min_side);
+            fprintf(stderr, "%s: target d = %.4f%s%s not reached within %ld attempts; wrote the closest sample (d = %.4f, %d quadrilaterals, shortest side %.4g)\n",
+                    prog, c.target_d, quads, side, c.target_max, ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4),
+                    ev_tissue_min_side(best->t));
             code = 3;
         }
         ev_integrate_free(best);

@@ -26,6 +26,7 @@ for args in "--nx abc -o x.h5" "--ny 7 -o x.h5" "--dt -1 -o x.h5" "--bogus -o x.
             "--t1-length 0.5 -o x.h5" "--t1-tension maybe -o x.h5" "--quench-rate 0 -o x.h5" "--nx 8" \
             "--sigma nan -o x.h5" "--target-d 1.5 -o x.h5" "--max-quads 0 -o x.h5" "--target-d 0.3 --max-quads -1 -o x.h5" \
             "--target-d 0.3 --quench-quads-limit 1 -o x.h5" "--target-d 0.3 --max-quads 2 --quench-quads-limit 1 -o x.h5" \
+            "--min-side 0.05 -o x.h5" "--target-d 0.3 --min-side -1 -o x.h5" \
             "--resume ck.h5 --nx 4 -o x.h5" "-o"; do
     # shellcheck disable=SC2086
     "$GEN" $args > out.txt 2> err.txt
@@ -140,8 +141,10 @@ PYEOF
 # --target-d with --max-quads 0: on this seed the first two attempts land within the
 # tolerance but contain quadrilaterals, so the search goes on (measured: d = 0.4375 / 2,
 # 0.4531 / 1, then 0.5312 / 0)
-"$GEN" --nx 8 --ny 8 --melt-time 20 --relax-time 10 --seed 4 --quiet --target-d 0.45 --d-tolerance 0.1 \
-    --max-quads 0 --target-max-attempts 12 -o q.h5
+# the three cases share one small search: seed 4, target 0.45 +- 0.1, at most 12 attempts
+T4="--nx 8 --ny 8 --melt-time 20 --relax-time 10 --seed 4 --quiet --target-d 0.45 --d-tolerance 0.1 --target-max-attempts 12"
+# shellcheck disable=SC2086
+"$GEN" $T4 --max-quads 0 -o q.h5
 rc=$?
 $PY - q.h5 <<'PYEOF' && [ $rc -eq 0 ] && ok "target-d --max-quads 0 (exit $rc)" || bad "target-d --max-quads 0 (exit $rc)"
 import sys, h5py, numpy as np
@@ -159,8 +162,8 @@ assert np.all(~dd | (nq[:-1] > 0)) and np.any(dd), (f["target/d"][()], nq)
 PYEOF
 # ... with --quench-quads-limit 1: the first attempt (2 quadrilaterals after its quench) is
 # not relaxed (recorded with d = NaN, -1 quadrilaterals); the next seed at the same rate is
-"$GEN" --nx 8 --ny 8 --melt-time 20 --relax-time 10 --seed 4 --quiet --target-d 0.45 --d-tolerance 0.1 \
-    --max-quads 0 --quench-quads-limit 1 --target-max-attempts 12 -o ql.h5
+# shellcheck disable=SC2086
+"$GEN" $T4 --max-quads 0 --quench-quads-limit 1 -o ql.h5
 rc=$?
 $PY - ql.h5 <<'PYEOF' && [ $rc -eq 0 ] && ok "target-d --quench-quads-limit 1 (exit $rc)" || bad "target-d --quench-quads-limit 1 (exit $rc)"
 import sys, h5py, numpy as np
@@ -171,6 +174,30 @@ assert f.attrs["target_quench_quads_limit"] == 1 and f.attrs["target_reached"] =
 assert skipped[0] and np.all(np.isnan(d[skipped])) and np.all(nq[skipped] == -1), (d, nq, nqq)
 assert not skipped[-1] and nq[-1] == 0 and np.count_nonzero(np.diff(f["cells/offset"][()]) == 4) == 0
 assert f["target/quench_rate"][1] == f["target/quench_rate"][0]  # the rate stays after a skipped attempt
+PYEOF
+# ... with --min-side 0.11: on seed 4 the first attempt lands within the tolerance (d = 0.4375) with
+# a shortest side of 0.0958, so the search goes on (measured: the second, 0.1102, is accepted)
+# shellcheck disable=SC2086
+"$GEN" $T4 --min-side 0.11 -o ms.h5
+rc=$?
+$PY - ms.h5 <<'PYEOF' && [ $rc -eq 0 ] && ok "target-d --min-side 0.11 (exit $rc)" || bad "target-d --min-side 0.11 (exit $rc)"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+a = f.attrs
+p, L = f["vertices/position"][()], f["box"][()]
+off, cv = f["cells/offset"][()], f["cells/vertex"][()]
+sides = []
+for c in range(len(off) - 1):
+    v = cv[off[c]:off[c + 1]]
+    d = p[np.roll(v, -1)] - p[v]
+    d -= L * np.round(d / L)
+    sides.append(np.hypot(d[:, 0], d[:, 1]))
+lmin = np.concatenate(sides).min()
+ms, dd = f["target/min_side"][()], f["target/d"][()]
+assert a["target_reached"] == 1 and a["target_min_side"] == 0.11
+assert lmin >= 0.11 and abs(ms[-1] - lmin) < 1e-12, (lmin, ms)
+within = np.abs(dd[:-1] - 0.45) <= 0.1
+assert np.any(within) and np.all(~within | (ms[:-1] < 0.11)), (dd, ms)
 PYEOF
 
 # hex preset
