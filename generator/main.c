@@ -544,6 +544,19 @@ static double guess_log_rate(double D)
     return x0 + (D - 0.213) * (x1 - x0) / (0.437 - 0.213);
 }
 
+/* Append one attempt to the search record. */
+static void log_attempt(target_log *tl, double rate, int64_t seed, double d, int64_t quads, int64_t quads_quench,
+                        double min_side)
+{
+    tl->rate[tl->n] = rate;
+    tl->seed[tl->n] = seed;
+    tl->d[tl->n] = d;
+    tl->quads[tl->n] = quads;
+    tl->quads_quench[tl->n] = quads_quench;
+    tl->min_side[tl->n] = min_side;
+    tl->n++;
+}
+
 static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int argc, char **argv,
                       ev_integrate **best_out, target_log *tl)
 {
@@ -580,13 +593,7 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
         int quads_quench = ev_tissue_count_sided(trial->t, 4);
         if (c->quench_quads_limit >= 0 && quads_quench > c->quench_quads_limit) {
             /* not relaxed: recorded with d = NaN and -1 quadrilaterals; the rate stays */
-            tl->rate[tl->n] = rate;
-            tl->seed[tl->n] = reseed ? (int64_t)qs : -1;
-            tl->d[tl->n] = NAN;
-            tl->quads[tl->n] = -1;
-            tl->quads_quench[tl->n] = quads_quench;
-            tl->min_side[tl->n] = NAN;
-            tl->n++;
+            log_attempt(tl, rate, reseed ? (int64_t)qs : -1, NAN, -1, quads_quench, NAN);
             if (!c->quiet)
                 fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g: %d quadrilaterals after the quench, not relaxed\n",
                         pr->enabled ? "\n" : "", prog, D, k + 1, rate, quads_quench);
@@ -600,13 +607,7 @@ static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int arg
         double d = ev_tissue_disorder(trial->t);
         int quads = ev_tissue_count_sided(trial->t, 4);
         double lmin = ev_tissue_min_side(trial->t);
-        tl->rate[tl->n] = rate;
-        tl->seed[tl->n] = reseed ? (int64_t)qs : -1;
-        tl->d[tl->n] = d;
-        tl->quads[tl->n] = quads;
-        tl->quads_quench[tl->n] = quads_quench;
-        tl->min_side[tl->n] = lmin;
-        tl->n++;
+        log_attempt(tl, rate, reseed ? (int64_t)qs : -1, d, quads, quads_quench, lmin);
         if (!c->quiet)
             fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f, quadrilaterals: %d (%d after the quench), shortest side %.4g\n",
                     pr->enabled ? "\n" : "", prog, D, k + 1, rate, d, quads, quads_quench, lmin);
