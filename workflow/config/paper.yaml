@@ -20,7 +20,7 @@ tissues:
   # search (checked for d0.493 with 0.3.0). Before 0.3.0 the rng key was missing: from 0.2.0 on
   # (default generator xoshiro256ss-x8) these lines made other tissues than data/'s (d0.493: d = 0.500).
   d0.493: {preset: d0.493, nx: 32, ny: 32, t1_tension: negate, quench_rate: 0.37433827972510686, quench_seed: 3000010, rng: xoshiro256ss}
-  d0.437: {preset: d0.437, nx: 32, ny: 32, seed: 2, quench_rate: 0.2713755212414758, quench_seed: 1490004472, rng: xoshiro256ss-x8}
+  d0.437: {preset: d0.437, nx: 32, ny: 32, seed: 2, quench_rate: 0.2680462751068264, quench_seed: 1793005381, rng: xoshiro256ss-x8}
   d0.213: {preset: d0.213, nx: 32, ny: 32, quench_rate: 0.0017360490017612157, quench_seed: 8000025, rng: xoshiro256ss}
   hex:    {preset: hex, nx: 32, ny: 32}
 levels: [d0.493, d0.437, d0.213]
