@@ -32,8 +32,9 @@
  * Cell-side table (layout contract). Side entries: es[2e] = (d_e, len_e,
  * len_e) and es[2e + 1] = (-d_e, len_e, len_e), four doubles each (the
  * fourth unused), written by the edge passes (contiguous stores), the row
- * es[2 ne] (ne: the workspace's edge capacity) all zero. Cells go in blocks of four (block b = c / 4 holds
- * cells 4b .. 4b+3); block b owns rows j = 0 .. cap_b - 1 of 4 ints each,
+ * es[2 ne] (ne: the workspace's edge capacity) all zero. Cells go in
+ * blocks of four (block b = c / 4 holds cells 4b .. 4b+3); block b owns
+ * rows j = 0 .. cap_b - 1 of 4 ints each,
  * starting at boff[b] (cap_b = (boff[b+1] - boff[b]) / 4):
  *     sidx[boff[c/4] + 4 j + c%4]
  * is the offset in es (in doubles) of side j (vertex j -> j+1) of cell c:

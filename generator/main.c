@@ -165,7 +165,8 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         static const char *const with_value[] = {
             "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
             "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
-            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--quench-quads-limit", "--min-side", "--checkpoint", "--checkpoint-interval",
+            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--quench-quads-limit", "--min-side",
+            "--checkpoint", "--checkpoint-interval",
             "--resume", "--history-interval", "--quench-seed", "--rng", NULL};
         int known = 0;
         for (int k = 0; with_value[k]; k++)
