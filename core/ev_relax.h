@@ -50,6 +50,8 @@ typedef struct ev_relax_params {
     int predictor;       /* EV_PREDICT_SECANT: start each sweep state (from the third on) from the secant
                           * extrapolation of the two previous relaxed states; EV_PREDICT_NONE: from the
                           * previous state rescaled affinely. See ev_relax_sweep. */
+    int cusps;           /* 1: a side that collapses is resolved as a vertex of degree 4 (ev_relax_minimize);
+                          * 0: such a state is reported not converged */
 } ev_relax_params;
 
 enum ev_relax_predictor { EV_PREDICT_NONE = 0, EV_PREDICT_SECANT = 1 };
@@ -86,6 +88,39 @@ int ev_relax_set_control(ev_relax *r, int control, double value);
 #define EV_RELAX_COLLAPSED 1e-9
 #define EV_RELAX_COLLAPSE_EVERY 50
 int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iterations, int *stalled);
+
+/* Collapsed sides (params cusps = 1; projected model and symmetric prisms in a
+ * fixed box). With the topology fixed, a side the energy drives to zero length
+ * ends at a cusp of the perimeter term: W = R(x) + T |x_b - x_a| near it, with
+ * R smooth and T = sum over the side's two cells of dW/dP (the side's
+ * tension), and no force balance exists in the ordinary sense. Such a point is
+ * still a minimum of W when the subgradient condition holds: the net force on
+ * the merged pair vanishes and the pull F = (g_a - g_b)/2 of the rest of the
+ * energy (g = dR/dx) is no larger than T in every admissible opening
+ * direction (a side may reopen only along its direction in the input tissue,
+ * q . u0 > 0; the other half-plane would fold its cells). When the collapse
+ * monitor stops a run, ev_relax_minimize contracts every side shorter than
+ * EV_RELAX_CUSP_CONTRACT sqrt(A) (ev_tissue_contract; longer than the
+ * monitor's EV_RELAX_COLLAPSED because Newton's step check can hold a
+ * collapsing side at about that length), relaxes the contracted
+ * tissue with the same method and tolerance (recursively, up to
+ * EV_RELAX_CUSP_DEPTH nested contractions, when more sides collapse there),
+ * puts it back with those sides at zero length and evaluates the condition:
+ * the max force of the state is then the largest vertex norm of the least
+ * subgradient -- for a merged pair |g_a + g_b|/2 + max(0, F_adm - T), F_adm the
+ * largest component of F along an admissible direction. The state is
+ * converged when that is <= ftol; the number of sides at zero length is
+ * reported (ev_relax_collapsed_sides, the sweep's collapsed_sides). When the
+ * pull exceeds the tension, every such side is reopened to length
+ * EV_RELAX_CUSP_REOPEN sqrt(A) along its best admissible direction and the
+ * full tissue is relaxed again (counted in the same depth). A merged group of
+ * more than two vertices, a contraction that leaves a cell with fewer than 3
+ * sides, or a contracted run that does not converge leaves the state as the
+ * monitor stopped it (not converged). Iterations add up over all the runs. */
+#define EV_RELAX_CUSP_DEPTH 4
+#define EV_RELAX_CUSP_CONTRACT 1e-6
+#define EV_RELAX_CUSP_REOPEN 1e-4
+int ev_relax_collapsed_sides(const ev_relax *r);
 
 /* Fill row from the current state (the outcome fields are left alone). */
 int ev_relax_observe(ev_relax *r, int control, double value, ev_sweep_row *row);

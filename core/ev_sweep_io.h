@@ -40,6 +40,7 @@ typedef struct ev_sweep_row {
     int refined;        /* 1: added by --refine bisection */
     double start_control; /* control value of the relaxed state this one started from (NAN: the input tissue) */
     long iterations;    /* minimizer iterations of this step */
+    int collapsed_sides;/* sides of zero length in the state (resolved cusps, ev_relax.h); 0 otherwise */
     double *cell_p;     /* [nc] P_k / sqrt(box area/N) (apical) */
     double *cell_area;  /* [nc] apical in-plane area A_k */
     double *cell_volume;/* [nc] V_k (projected: NAN, V = 1 by construction) */

@@ -58,6 +58,17 @@ int ev_tissue_make_asymmetric(ev_tissue *t);
  * or appears in one cell only, or a vertex exceeds EV_MAX_DEGREE. */
 int ev_tissue_build_edges(ev_tissue *t);
 
+/* Contract sides to points (the closure of a fixed topology: a side of zero
+ * length is a vertex of degree 4 or more). edges[nside] are edge indices of t
+ * (t's edges must be built); the two end vertices of each are merged (groups
+ * through chains of such sides are merged as one). vmap[t->nv] receives each
+ * old vertex's index in the result; a group keeps the position of its member
+ * with the lowest old index, and the new indices follow the old order of
+ * those members. Cells keep their order and lose the contracted sides; the
+ * result has its edges built. NULL (message set) when a cell would be left
+ * with fewer than 3 sides, or on a bad edge index or no memory. */
+ev_tissue *ev_tissue_contract(const ev_tissue *t, int nside, const int *edges, int *vmap);
+
 /* Full consistency check (DESIGN §4): box positive and finite, coordinates
  * finite, indices in range, 3 <= sides <= EV_MAX_SIDES, no repeated vertex in a
  * cell, every edge in exactly two cells with opposite orientation, every edge

@@ -1,9 +1,9 @@
 # libepivae: everything the tools share, once.
-core_sources = files('error.c', 'cpu.c', 'tissue.c', 'geom.c', 'h5.c', 'tissue_io.c', 'cli.c', 'theory.c')
+core_sources = files('error.c', 'cpu.c', 'tissue.c', 'tissue_contract.c', 'geom.c', 'h5.c', 'tissue_io.c', 'cli.c', 'theory.c')
 # Generator physics: 2D APE energy, OU tensions, T1 transitions, integrator.
 core_sources += files('ape.c', 'ou.c', 'ou_x8.c', 't1.c', 'integrate.c')
 # Relaxer physics: 3D prism geometry, VAE and projected energies, minimizers, theory, sweep I/O.
-core_sources += files('prism.c', 'vae.c', 'projected.c', 'minimize.c', 'lbfgs.c', 'qn_pairs.c', 'sparse.c', 'sparse_order.c', 'sparse_symbolic.c', 'sparse_factor.c', 'hessian.c', 'hessian_asym.c', 'newton.c', 'sweep_io.c', 'relax.c')
+core_sources += files('prism.c', 'vae.c', 'projected.c', 'minimize.c', 'lbfgs.c', 'qn_pairs.c', 'sparse.c', 'sparse_order.c', 'sparse_symbolic.c', 'sparse_factor.c', 'hessian.c', 'hessian_asym.c', 'newton.c', 'sweep_io.c', 'relax.c', 'relax_cusp.c')
 # Analysis: statistics, structure factor, fits.
 core_sources += files('tissue_stats.c', 'structure.c', 'atable.c', 'sweep_analysis.c', 'fit.c')
 

@@ -2,7 +2,7 @@
 #include "ev_relax.h"
 
 #include "ev_error.h"
-#include "ev_hessian.h"
+#include "relax_impl.h"
 #include "ev_prism.h"
 #include "ev_projected.h"
 #include "ev_theory.h"
@@ -11,32 +11,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-struct ev_relax {
-    ev_relax_params p;
-    ev_tissue *t;        /* the state: box, pos, pos_basal (asymmetric), height (3D) */
-    double p0, xi;       /* projected: current p0 and the xi behind it (NAN for p0 control) */
-    ev_minimize *min;
-    size_t ndof, npair;
-    size_t ib, ih, is;   /* offsets of basal block, x_h, x_s in the unknowns */
-    double sq;           /* sqrt(nv): scale of the collective unknowns */
-    double *x;           /* [ndof] unknowns */
-    double *work, *work_b, *g_pos, *g_basal; /* [nv][2] scratch */
-    double ref_box[2];   /* free box: box at lambda = 1 */
-    double *cA, *cP, *cAb, *cPb, *cV;        /* [nc] scratch for observables */
-    gsl_rng *rng;        /* perturbation stream */
-    ev_prism_ws *ws;     /* edge workspace of the closed-form energies */
-    int nrelax;          /* relaxations done (perturb_once) */
-    ev_sparse *K;        /* newton: the vertex Hessian */
-    ev_hessian_map *hmap;/* newton: where each cell's block goes in K */
-    double *dir0;        /* newton: [layers][ne][2] unit side directions of the input tissue (apical, then
-                            basal when asymmetric) */
-    int disp;            /* positions are unknowns as displacements from ref (see pack) */
-    double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
-    double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
-    int collapse_strikes;/* consecutive monitor checks with a collapsed side */
-    double cur_control;  /* control value of the relaxed state held (NAN: the input tissue) */
-};
 
 static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
 
@@ -254,27 +228,28 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     ev_minimize_set_monitor(r->min, collapse_monitor, EV_RELAX_COLLAPSE_EVERY);
     r->ws = ev_prism_ws_alloc(r->t);
     if (!r->ws) goto fail;
+    const int nl = layers(r), ne = r->t->ne;
+    r->dir0 = malloc(((size_t)nl * ne + 1) * 2 * sizeof *r->dir0);
+    if (!r->dir0) {
+        ev_error_set(EV_ENOMEM, "out of memory");
+        goto fail;
+    }
+    for (int l = 0; l < nl; l++)
+        for (int e = 0; e < ne; e++) {
+            double *u0 = r->dir0 + 2 * ((size_t)l * ne + e);
+            double len = ev_edge_vector(r->t, e, l ? r->t->pos_basal : r->t->pos, u0);
+            u0[0] /= len > 0 ? len : 1.0;
+            u0[1] /= len > 0 ? len : 1.0;
+        }
     if (p->method == EV_MIN_NEWTON) {
         const char *why = ev_relax_newton_unsupported(p);
         if (why) {
             ev_error_set(EV_EINVAL, "%s", why);
             goto fail;
         }
-        const int nl = layers(r), ne = r->t->ne;
+        const int nl = layers(r);
         r->K = ev_hessian_pattern_layers(r->t, nl);
         if (r->K) r->hmap = ev_hessian_map_alloc_layers(r->t, r->K, nl);
-        r->dir0 = malloc(((size_t)nl * ne + 1) * 2 * sizeof *r->dir0);
-        if (!r->dir0) {
-            ev_error_set(EV_ENOMEM, "out of memory");
-            goto fail;
-        }
-        for (int l = 0; l < nl; l++)
-            for (int e = 0; e < ne; e++) {
-                double *u0 = r->dir0 + 2 * ((size_t)l * ne + e);
-                double len = ev_edge_vector(r->t, e, l ? r->t->pos_basal : r->t->pos, u0);
-                u0[0] /= len > 0 ? len : 1.0;
-                u0[1] /= len > 0 ? len : 1.0;
-            }
         if (!r->K || !r->hmap ||
             ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
             ev_minimize_set_admissible(r->min, side_check))
@@ -468,13 +443,26 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
     unpack(r, ev_minimize_x(r->min));
     *max_force = ev_minimize_max_force(r->min);
     *iterations = ev_minimize_iterations(r->min);
-    if (stalled) *stalled = ev_minimize_stalled(r->min);
+    int why = ev_minimize_stalled(r->min);
+    r->ncollapsed = 0;
     if (st) {
+        if (stalled) *stalled = why;
         *converged = 0;
         return st;
     }
     ev_tissue_wrap(r->t);
+    if (why == EV_MIN_MONITORED && r->p.cusps && (st = ev_relax_resolve_cusps(r, converged, max_force, iterations, &why)))
+        return st;
+    if (stalled) *stalled = why;
     return EV_OK;
+}
+
+int ev_relax_gradient(ev_relax *r, double *f, double *g)
+{
+    pack(r);
+    int st = (r->p.model == EV_MODEL_PROJECTED ? fdf_projected : fdf_vae)(r->x, f, g, r);
+    unpack(r, r->x);
+    return st;
 }
 
 double ev_relax_energy(ev_relax *r)
@@ -611,6 +599,7 @@ static int step(ev_relax *r, int control, double value, int refined, ev_sweep *o
     row->iterations = it;
     row->refined = refined;
     row->start_control = from;
+    row->collapsed_sides = r->ncollapsed;
     r->cur_control = value;
     return ev_relax_observe(r, control, value, row);
 }

@@ -150,6 +150,8 @@ int ev_sweep_write(hid_t loc, const ev_sweep *s)
     if ((st = ev_h5_write_int32(loc, "sweep/refined", 1, d1, ib))) goto done;
     for (size_t i = 0; i < n; i++) lb[i] = s->rows[i].iterations;
     if ((st = ev_h5_write_int64(loc, "sweep/iterations", 1, d1, lb))) goto done;
+    for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].collapsed_sides;
+    if ((st = ev_h5_write_int32(loc, "sweep/collapsed_sides", 1, d1, ib))) goto done;
     hsize_t dc[2] = {n, (hsize_t)s->nc}, dv[3] = {n, (hsize_t)s->nv, 2};
     size_t nc = (size_t)s->nc, nv2 = (size_t)s->nv * 2;
     if ((st = write_block(loc, "sweep/cell_p", s, offsetof(ev_sweep_row, cell_p), nc, 2, dc))) goto done;
@@ -242,8 +244,9 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
     }
     free(col);
     col = NULL;
-    const char *inames[3] = {"sweep/converged", "sweep/refined", "sweep/iterations"};
-    for (int k = 0; k < 3; k++) {
+    const char *inames[4] = {"sweep/converged", "sweep/refined", "sweep/iterations", "sweep/collapsed_sides"};
+    for (int k = 0; k < 4; k++) {
+        if (k == 3 && !ev_h5_exists(file, inames[k])) break; /* files before 0.4.0: none recorded */
         if ((st = ev_h5_read_int64(file, inames[k], 1, dims, &ic))) goto fail;
         if (dims[0] != n) {
             st = ev_error_set(EV_EFORMAT, "%s has %llu rows, expected %llu", inames[k], (unsigned long long)dims[0],
@@ -253,7 +256,8 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
         for (hsize_t i = 0; i < n; i++) {
             if (k == 0) s->rows[i].converged = (int)ic[i];
             else if (k == 1) s->rows[i].refined = (int)ic[i];
-            else s->rows[i].iterations = (long)ic[i];
+            else if (k == 2) s->rows[i].iterations = (long)ic[i];
+            else s->rows[i].collapsed_sides = (int)ic[i];
         }
         free(ic);
         ic = NULL;

@@ -48,6 +48,10 @@ static void usage(FILE *f)
             "                          default) or from the secant extrapolation of the two previous relaxed\n"
             "                          states (secant; not with --free-box)\n"
             "  --seed S                seed of the perturbation (default 1)\n"
+            "  --cusps resolve|off     a side that collapses to zero length: resolve it as a vertex of degree 4\n"
+            "                          (relax the contracted tissue, test the subgradient condition; projected\n"
+            "                          model and symmetric prisms in a fixed box; default) or stop there, not\n"
+            "                          converged (off)\n"
             "Minimizer:\n"
             "  --minimizer M           fire (default), cg (GSL conjugate_pr), bfgs (GSL vector_bfgs2), euler\n"
             "                          (explicit), lbfgs (own L-BFGS), newton (damped Newton with the sparse\n"
@@ -70,7 +74,7 @@ static void usage(FILE *f)
 enum {
     O_MODEL = 256, O_ASYM, O_GENERAL, O_S0, O_GAMMA, O_KV, O_KA, O_KH, O_H0, O_KP, O_L0, O_XI, O_XISW, O_P0SW,
     O_GSW, O_FREE, O_REFINE, O_THRESH, O_PERTURB, O_SEED, O_MIN, O_FTOL, O_MAXS, O_DT, O_DTMAX, O_PROGRESS,
-    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED
+    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED, O_CUSPS
 };
 
 typedef struct report_ctx {
@@ -79,6 +83,7 @@ typedef struct report_ctx {
     double ftol;
     long max_steps;
     int nfail;
+    int cusps;          /* collapsed sides are resolved (rp.cusps and a model that supports it) */
 } report_ctx;
 
 #define STR_(x) #x
@@ -92,9 +97,10 @@ static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, i
         if (c->prog.enabled && c->prog.last >= 0) fputc('\n', stderr);
         if (stalled == EV_MIN_MONITORED)
             fprintf(stderr, "%s: warning: state at %s = %.10g NOT converged: a side collapsed to zero length (below "
-                            STR(EV_RELAX_COLLAPSED) " sqrt(A); fixed topology, no force balance) after %ld iterations, "
-                            "max force %.3g > ftol %.3g (converged = 0)\n",
-                    prog, c->cname, row->control, row->iterations, row->max_force, c->ftol);
+                            STR(EV_RELAX_COLLAPSED) " sqrt(A); fixed topology, no force balance%s) after %ld "
+                            "iterations, max force %.3g > ftol %.3g (converged = 0)\n",
+                    prog, c->cname, row->control, c->cusps ? "; not resolved as a vertex of degree 4" : "",
+                    row->iterations, row->max_force, c->ftol);
         else if (stalled)
             fprintf(stderr, "%s: warning: state at %s = %.10g NOT converged: the minimizer stalled after %ld iterations "
                             "with max force %.3g > ftol %.3g (converged = 0)\n",
@@ -146,9 +152,10 @@ int main(int argc, char **argv)
         {"dt-max", required_argument, 0, O_DTMAX},    {"output", required_argument, 0, 'o'},
         {"progress", no_argument, 0, O_PROGRESS},     {"quiet", no_argument, 0, O_QUIET},
         {"perturb-once", no_argument, 0, O_PONCE},    {"dt-stiffness", required_argument, 0, O_DTS},
-        {"predictor", required_argument, 0, O_PRED},  {"help", no_argument, 0, O_HELP},             {"version", no_argument, 0, O_VERSION},
+        {"predictor", required_argument, 0, O_PRED},  {"cusps", required_argument, 0, O_CUSPS},
+        {"help", no_argument, 0, O_HELP},             {"version", no_argument, 0, O_VERSION},
         {0, 0, 0, 0}};
-    int perturb_once = 0, predictor = EV_PREDICT_NONE;
+    int perturb_once = 0, predictor = EV_PREDICT_NONE, cusps = 1;
     int model = EV_MODEL_VAE, asym = 0, general = 0, free_box = 0, progress = 0, quiet = 0;
     double S0 = NAN, gamma = 0.0, kV = 100.0, kA = 100.0, kh = 0.0, h0 = 1.0, kP = 0.0, L0 = NAN;
     double dt_stiff = NAN;
@@ -204,6 +211,11 @@ int main(int argc, char **argv)
         case O_PERTURB: perturb = ev_opt_nonnegative(prog, "--perturb", optarg); break;
         case O_DTS: dt_stiff = ev_opt_nonnegative(prog, "--dt-stiffness", optarg); break;
         case O_PONCE: perturb_once = 1; break;
+        case O_CUSPS:
+            if (strcmp(optarg, "resolve") == 0) cusps = 1;
+            else if (strcmp(optarg, "off") == 0) cusps = 0;
+            else ev_usage_error(prog, "--cusps must be resolve or off, got '%s'", optarg);
+            break;
         case O_PRED:
             if (strcmp(optarg, "secant") == 0) predictor = EV_PREDICT_SECANT;
             else if (strcmp(optarg, "none") == 0) predictor = EV_PREDICT_NONE;
@@ -289,6 +301,7 @@ int main(int argc, char **argv)
     rp.seed = (unsigned long)seed;
     rp.perturb_once = perturb_once;
     rp.predictor = predictor;
+    rp.cusps = cusps;
     const char *no_newton = method == EV_MIN_NEWTON ? ev_relax_newton_unsupported(&rp) : NULL;
     if (no_newton) ev_usage_error(prog, "%s", no_newton);
     const char *cname = control == EV_CONTROL_XI ? "xi" : control == EV_CONTROL_P0 ? "p0" : "gamma";
@@ -317,7 +330,8 @@ int main(int argc, char **argv)
     snprintf(sw->control, sizeof sw->control, "%s", cname);
     for (long i = 0; i < nsweep; i++) values[i] = nsweep == 1 ? a : a + (b - a) * (double)i / (double)(nsweep - 1);
 
-    report_ctx rc = {.cname = cname, .ftol = ftol, .max_steps = max_steps};
+    const int cusps_on = cusps && (model == EV_MODEL_PROJECTED || (!asym && !general && !free_box));
+    report_ctx rc = {.cname = cname, .ftol = ftol, .max_steps = max_steps, .cusps = cusps_on};
     ev_progress_init(&rc.prog, progress, quiet);
     double t0 = ev_wall_time();
     st = ev_relax_sweep(r, control, values, (int)nsweep, refine, sw, report, &rc);
@@ -366,6 +380,7 @@ int main(int argc, char **argv)
     AI("seed", seed);
     AI("perturb_once", perturb_once);
     AS("predictor", predictor == EV_PREDICT_SECANT && !free_box ? "secant" : "none");
+    AS("cusps", cusps_on ? "resolve" : "off");
     AS("minimizer", ev_minimize_method_name(method));
     AD("ftol", ftol);
     AI("max_steps", max_steps);

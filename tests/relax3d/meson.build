@@ -3,5 +3,8 @@ mktissue = executable('mktissue', 'mktissue.c', dependencies : epivae_dep)
 foreach name : ['test_vae_grad', 'test_prism', 'test_hex_physics', 'test_minimizers', 'test_sweep_io', 'test_hessian', 'test_resolution', 'test_newton_check']
   test(name, executable(name, name + '.c', dependencies : epivae_dep), env : test_env, suite : 'relax3d')
 endforeach
+test_cusps = executable('test_cusps', 'test_cusps.c', dependencies : epivae_dep)
+test('test_cusps', find_program('test_cusps.sh'), env : test_env, suite : 'relax3d',
+     depends : [test_cusps, epivae_generate], timeout : 300)
 test('test_cli', find_program('test_cli.sh'), env : test_env, suite : 'relax3d', depends : [mktissue, relax3d_exe],
      timeout : 300)

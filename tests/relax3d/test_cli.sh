@@ -50,6 +50,7 @@ usage_case "bad minimizer" "$H" --S0 5.8 --xi 1 --minimizer simplex $O
 usage_case "newton with --general-geometry" "$H" --S0 5.8 --xi 1 --minimizer newton --general-geometry $O
 usage_case "newton with --free-box" "$H" --S0 5.8 --xi 1 --minimizer newton --free-box $O
 usage_case "bad predictor" "$H" --S0 5.8 --xi-sweep 0.8:1:3 --predictor quadratic $O
+usage_case "bad cusps" "$H" --S0 5.8 --xi-sweep 0.8:1:3 --cusps maybe $O
 usage_case "ftol 0" "$H" --S0 5.8 --xi 1 --ftol 0 $O
 usage_case "kP without L0" "$H" --S0 5.8 --xi 1 --kP 1 $O
 
@@ -85,17 +86,25 @@ cmp -s "$T/a.h5" "$T/b.h5" && ok "same inputs, same bytes" || bad "output differ
 S=${EPIVAE_SOURCE:?}/data/tissue_d0.493.h5
 # and the sweep goes on: the next state (xi 1.96) may open the side again and converges (before,
 # no Newton step passed the step check of a zero-length side and every later state stalled)
+# (with --cusps off: by default the collapsed side is resolved as a vertex of degree 4, below)
 "$R" "$S" --model projected --S0 6.35 --gamma 0 --xi-sweep 2.12:1.96:2 --perturb 0.001 --seed 1 --minimizer newton \
-    -o "$T/cusp.h5" --quiet 2> "$T/se"; rc=$?
+    --cusps off -o "$T/cusp.h5" --quiet 2> "$T/se"; rc=$?
 [ $rc -eq 0 ] && grep -q "xi = 2.12 NOT converged: a side collapsed to zero length" "$T/se" && ok "collapsed side stops the run" \
     || bad "collapsed side: rc $rc $(cat "$T/se")"
 [ $rc -eq 0 ] && [ "$(grep -c "NOT converged" "$T/se")" -eq 1 ] && ok "the state after a collapsed one converges" \
     || bad "after a collapsed side: $(cat "$T/se")"
 # a collapsed state has no force balance: the state after it starts from the last one that had
 "$R" "$S" --model projected --S0 6.35 --gamma 0 --xi-sweep 2.04:2.2:3 --minimizer newton -o "$T/restart.h5" \
-    --quiet 2> "$T/se"; rc=$?
+    --cusps off --quiet 2> "$T/se"; rc=$?
 [ $rc -eq 0 ] && grep -q "xi = 2.12 NOT converged: a side collapsed" "$T/se" && ok "restart sweep: xi 2.12 collapses" \
     || bad "restart sweep: rc $rc $(cat "$T/se")"
+# by default (--cusps resolve) the same state converges as a vertex of degree 4: the contracted
+# tissue relaxes to ftol and the side's tension holds the pull of the rest (test_cusps checks the
+# minimum itself); the file says so
+"$R" "$S" --model projected --S0 6.35 --gamma 0 --xi-sweep 2.12:1.96:2 --perturb 0.001 --seed 1 --minimizer newton \
+    -o "$T/resolved.h5" --quiet 2> "$T/se"; rc=$?
+[ $rc -eq 0 ] && ! grep -q "NOT converged" "$T/se" && ok "collapsed side resolved: every state converged" \
+    || bad "collapsed side resolved: rc $rc $(cat "$T/se")"
 
 # asymmetric prisms with Newton (apical-perimeter penalty, rigid apical side, perturbed lattice):
 # converges, and to FIRE's energy (compared in the python part)
@@ -159,6 +168,13 @@ cu = h5py.File(T + "/cusp.h5", "r")["sweep"]
 check(cu["converged"][0] == 0 and 100 <= cu["iterations"][0] < 2000, "collapsed side: converged = 0, stopped before the cap")
 check(cu["converged"][1] == 1 and cu["max_force"][1] <= 1e-12, "the state after the collapsed one converged")
 check(np.isnan(cu["start_control"][0]) and cu["start_control"][1] == 2.12, "start_control: input, then the collapsed state (no earlier one)")
+check(cu["collapsed_sides"][0] == 0 and h5py.File(T + "/cusp.h5", "r").attrs["cusps"] == b"off",
+      "--cusps off: no collapsed sides recorded, attribute cusps = off")
+rv = h5py.File(T + "/resolved.h5", "r")
+check(rv.attrs["cusps"] == b"resolve" and list(rv["sweep/converged"][:]) == [1, 1]
+      and list(rv["sweep/collapsed_sides"][:]) == [1, 0] and rv["sweep/max_force"][0] <= 1e-12,
+      "resolved: converged %s, collapsed_sides %s, max force %s" % (rv["sweep/converged"][:],
+      rv["sweep/collapsed_sides"][:], rv["sweep/max_force"][:]))
 rs = h5py.File(T + "/restart.h5", "r")["sweep"]
 sc = rs["start_control"][:]
 check(rs["converged"][0] == 1 and np.isnan(sc[0]) and sc[1] == rs["control"][0] and sc[2] == rs["control"][0],

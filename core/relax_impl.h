@@ -1,0 +1,56 @@
+/* ev_relax internals shared by relax.c (driver, energies, sweeps) and
+ * relax_cusp.c (collapsed sides as vertices of degree 4). Not a public header. */
+#ifndef EV_RELAX_IMPL_H
+#define EV_RELAX_IMPL_H
+
+#include "ev_hessian.h"
+#include "ev_prism.h"
+#include "ev_relax.h"
+
+#include <gsl/gsl_rng.h>
+
+struct ev_relax {
+    ev_relax_params p;
+    ev_tissue *t;        /* the state: box, pos, pos_basal (asymmetric), height (3D) */
+    double p0, xi;       /* projected: current p0 and the xi behind it (NAN for p0 control) */
+    ev_minimize *min;
+    size_t ndof, npair;
+    size_t ib, ih, is;   /* offsets of basal block, x_h, x_s in the unknowns */
+    double sq;           /* sqrt(nv): scale of the collective unknowns */
+    double *x;           /* [ndof] unknowns */
+    double *work, *work_b, *g_pos, *g_basal; /* [nv][2] scratch */
+    double ref_box[2];   /* free box: box at lambda = 1 */
+    double *cA, *cP, *cAb, *cPb, *cV;        /* [nc] scratch for observables */
+    gsl_rng *rng;        /* perturbation stream */
+    ev_prism_ws *ws;     /* edge workspace of the closed-form energies */
+    int nrelax;          /* relaxations done (perturb_once) */
+    ev_sparse *K;        /* newton: the vertex Hessian */
+    ev_hessian_map *hmap;/* newton: where each cell's block goes in K */
+    double *dir0;        /* [layers][ne][2] unit side directions of the input tissue (apical, then basal
+                            when asymmetric): Newton's step check and the cusps' opening directions */
+    int disp;            /* positions are unknowns as displacements from ref (see pack) */
+    double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
+    double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
+    int collapse_strikes;/* consecutive monitor checks with a collapsed side */
+    double cur_control;  /* control value of the relaxed state held (NAN: the input tissue) */
+    int depth;           /* cusps: 0 for the caller's relaxer, k for one made on k nested contractions */
+    int ncollapsed;      /* sides of zero length in the last relaxed state (ev_relax_minimize) */
+};
+
+/* Box area of t. */
+static inline double ev_relax_box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
+
+/* The gradient g [r->ndof] of the energy at the current state of r->t, in the
+ * minimizer's unknowns (ev_relax.h); returns the energy in *f. EV_OK or the
+ * energy's error. */
+int ev_relax_gradient(ev_relax *r, double *f, double *g);
+
+/* After a run stopped because a side collapsed (stalled == EV_MIN_MONITORED),
+ * with r->p.cusps: contract the collapsed sides, relax the contracted tissue,
+ * put it back with those sides at zero length and test the subgradient
+ * condition (relax_cusp.c). Updates the outcome arguments as
+ * ev_relax_minimize; leaves the state and outcome alone when it cannot
+ * resolve the collapse. */
+int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long *iterations, int *stalled);
+
+#endif
