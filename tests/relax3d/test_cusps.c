@@ -2,7 +2,9 @@
  * sides"; ev_tissue_contract):
  *  1. ev_tissue_contract on a hexagonal lattice: counts, validity, the vertex
  *     map, and a refused contraction (a cell left with 2 sides).
- *  2. On the disordered tissue given as argv[1] (test_cusps.sh makes an 8x8
+ *  2. A collapsed side whose pull exceeds its tension is reopened: a
+ *     hexagonal lattice relaxes back to the regular one (check_reopen).
+ *  3. On the disordered tissue given as argv[1] (test_cusps.sh makes an 8x8
  *     one whose sweeps collapse sides), sweeps in the projected model (p0) and
  *     with symmetric prisms (xi), Newton: with cusps resolved there are states
  *     that converge with sides at zero length, and every such state is a
@@ -48,6 +50,47 @@ static void check_contract(void)
     ev_error_clear();
     ev_tissue_free(c);
     free(vmap);
+    ev_tissue_free(t);
+}
+
+/* The reopening: a hexagonal lattice with one side collapsed by hand (its end
+ * vertices put on one point), projected model at p0 = 3.5 (rigid): the
+ * monitor stops the first run, the contracted lattice relaxes, the pull on
+ * the merged pair exceeds the side's tension, the side is reopened and the
+ * whole lattice relaxes to the regular hexagonal state: side sqrt(2 / (3
+ * sqrt 3)) (a unit-area regular hexagon), w = N (q6 - p0)^2. */
+static void check_reopen(void)
+{
+    ev_tissue *t = ev_tissue_hex_lattice(6, 6);
+    ev_tissue_build_edges(t);
+    const int e = 7, a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
+    t->pos[2 * b] = t->pos[2 * a];
+    t->pos[2 * b + 1] = t->pos[2 * a + 1];
+    ev_relax_params p = rx_params(EV_MODEL_PROJECTED, 5.9, 0.0);
+    p.method = EV_MIN_NEWTON;
+    ev_minimize_defaults(EV_MIN_NEWTON, &p.mopts);
+    p.max_steps = 2000;
+    p.cusps = 1;
+    ev_relax *r = ev_relax_alloc(t, &p);
+    CHECK(r && ev_relax_set_control(r, EV_CONTROL_P0, 3.5) == EV_OK, "reopen: alloc %s", ev_error_message());
+    if (r) {
+        int conv = 0, why = 0;
+        double fm, d[2];
+        long it;
+        CHECK(ev_relax_minimize(r, &conv, &fm, &it, &why) == EV_OK, "reopen: %s", ev_error_message());
+        const ev_tissue *s = ev_relax_tissue(r);
+        const double side = sqrt(2.0 / (3.0 * sqrt(3.0))), q6 = pow(2.0, 1.5) * pow(3.0, 0.25);
+        const double w = ev_relax_energy(r), w6 = s->nc * (q6 - 3.5) * (q6 - 3.5);
+        CHECK(conv && why == 0 && fm <= p.ftol && ev_relax_collapsed_sides(r) == 0,
+              "reopen: converged %d, stalled %d, max force %.3g, collapsed %d", conv, why, fm,
+              ev_relax_collapsed_sides(r));
+        CHECK_CLOSE(ev_edge_vector(s, e, s->pos, d), side, 1e-8, "reopen: the side's length");
+        CHECK(fabs(w - w6) <= 1e-10 * w6, "reopen: w %.15g, hexagonal lattice %.15g", w, w6);
+        CHECK(it > 100, "reopen: %ld iterations (the monitor stops the first run after 100)", it);
+        fprintf(stderr, "reopen: %ld iterations, side %.10f (regular %.10f), w %.12g (%.12g)\n", it,
+                ev_edge_vector(s, e, s->pos, d), side, w, w6);
+    }
+    ev_relax_free(r);
     ev_tissue_free(t);
 }
 
@@ -135,6 +178,7 @@ static int sweep_and_check(const ev_tissue *input, int model, int cusps, const d
 int main(int argc, char **argv)
 {
     check_contract();
+    check_reopen();
     if (argc < 2) {
         fprintf(stderr, "usage: test_cusps TISSUE.h5\n");
         return 1;
