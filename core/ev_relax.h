@@ -103,21 +103,28 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
  * EV_RELAX_CUSP_CONTRACT sqrt(A) (ev_tissue_contract; longer than the
  * monitor's EV_RELAX_COLLAPSED because Newton's step check can hold a
  * collapsing side at about that length), relaxes the contracted
- * tissue with the same method and tolerance (recursively, up to
- * EV_RELAX_CUSP_DEPTH nested contractions, when more sides collapse there),
+ * tissue with the same method and tolerance within max_steps /
+ * EV_RELAX_CUSP_BUDGET iterations (one that is slow there is critical, like
+ * the states next to q*, not held by a cusp), recursively up to
+ * EV_RELAX_CUSP_DEPTH nested contractions when more sides collapse there,
  * puts it back with those sides at zero length and evaluates the condition:
- * the max force of the state is then the largest vertex norm of the least
- * subgradient -- for a merged pair |g_a + g_b|/2 + max(0, F_adm - T), F_adm the
- * largest component of F along an admissible direction. The state is
- * converged when that is <= ftol; the number of sides at zero length is
- * reported (ev_relax_collapsed_sides, the sweep's collapsed_sides). When the
- * pull exceeds the tension, every such side is reopened to length
+ * the max force of the state is then a bound on the largest vertex norm of
+ * the least subgradient, max(f_c, f_c / 2 + max over the sides of max(0,
+ * F_adm - T)), with f_c the contracted run's max force (a merged pair's net
+ * force is at most f_c / 2; f_c is measured in that run's displacement
+ * unknowns, while a gradient recomputed from absolute positions has a
+ * round-off floor ~1e-12 at 32 x 32 cells) and F_adm the largest component of
+ * F along an admissible direction. The state is converged when that is <=
+ * ftol; the number of sides at zero length is reported
+ * (ev_relax_collapsed_sides, the sweep's collapsed_sides). When a pull
+ * exceeds its tension by more than ftol, every such side is reopened to length
  * EV_RELAX_CUSP_REOPEN sqrt(A) along its best admissible direction and the
  * full tissue is relaxed again (counted in the same depth). A merged group of
  * more than two vertices, a contraction that leaves a cell with fewer than 3
  * sides, or a contracted run that does not converge leaves the state as the
  * monitor stopped it (not converged). Iterations add up over all the runs. */
 #define EV_RELAX_CUSP_DEPTH 4
+#define EV_RELAX_CUSP_BUDGET 4
 #define EV_RELAX_CUSP_CONTRACT 1e-6
 #define EV_RELAX_CUSP_REOPEN 1e-4
 int ev_relax_collapsed_sides(const ev_relax *r);

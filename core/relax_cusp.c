@@ -107,6 +107,7 @@ static int relax_contracted(ev_relax *r, const int *list, int n, long *iteration
     if (!ct) goto done; /* e.g. a triangle would lose a side */
     ev_relax_params sp = r->p;
     sp.perturb = 0.0;
+    sp.max_steps = r->p.max_steps / EV_RELAX_CUSP_BUDGET > 0 ? r->p.max_steps / EV_RELAX_CUSP_BUDGET : 1;
     sub = ev_relax_alloc(ct, &sp);
     if (!sub) goto done;
     /* the state itself, not alloc's rescaling of it */
