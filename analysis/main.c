@@ -243,6 +243,7 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
     ev_atable_int(s, "n_compatible", r->n_compatible);
     ev_atable_int(s, "n_all_match", r->n_all_match);
     ev_atable_int(s, "n_refined", r->n_refined);
+    ev_atable_int(s, "n_collapsed", r->n_collapsed);
     ev_atable_num(s, "q_min", r->q_min);
     ev_atable_num(s, "q_min_control", r->q_min_control);
     ev_atable_num(s, "q_min_p0", r->q_min_p0);
@@ -298,13 +299,14 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
 
     /* steps table */
     int n = d->n;
-    double *buf = malloc(16 * ((size_t)n + 1) * sizeof *buf);
+    enum { NCOL = 17 };
+    double *buf = malloc(NCOL * ((size_t)n + 1) * sizeof *buf);
     if (!buf) {
         st = ev_error_set(EV_ENOMEM, "out of memory");
         goto done;
     }
-    double *c[16];
-    for (int j = 0; j < 16; j++) c[j] = buf + (size_t)j * (n + 1);
+    double *c[NCOL];
+    for (int j = 0; j < NCOL; j++) c[j] = buf + (size_t)j * (n + 1);
     for (int i = 0; i < n; i++) {
         c[0][i] = i;
         c[1][i] = d->control[i];
@@ -322,11 +324,12 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
         c[13][i] = r->F[i];
         c[14][i] = r->W_floppy[i];
         c[15][i] = d->max_force ? d->max_force[i] : NAN;
+        c[16][i] = d->collapsed_sides ? d->collapsed_sides[i] : 0;
     }
     const char *names[] = {"row", "control", "xi", "p0", "mean_p", "dev_mean", "dev_max", "converged",
                            "compatible", "all_match", "refined", "energy", "energy_cell", "F", "W_floppy",
-                           "max_force"};
-    st = ev_atable_table(s, "steps", 16, names, (size_t)n, (const double *const *)c);
+                           "max_force", "collapsed_sides"};
+    st = ev_atable_table(s, "steps", NCOL, names, (size_t)n, (const double *const *)c);
     free(buf);
     if (st) goto done;
     /* boundary S0(xi) from q_ref (Eq. 7) */

@@ -41,6 +41,7 @@ typedef struct ev_sweep_analysis_data {
     double *box;              /* [n][2] or NULL */
     double *height, *max_force, *w; /* [n] or NULL */
     int *refined;             /* [n] or NULL */
+    int *collapsed_sides;     /* [n] or NULL (files before 0.4.0) */
     int64_t *iterations;      /* [n] or NULL */
     char model[32];           /* "vae", "projected" or "" */
     char control_name[32];    /* "xi", "p0", "gamma", ... or "" */
@@ -57,6 +58,7 @@ void ev_sweep_analysis_data_free(ev_sweep_analysis_data *d); /* NULL is a no-op 
 typedef struct ev_sweep_analysis_result {
     double threshold;
     int n, n_unconverged, n_compatible, n_all_match, n_refined;
+    int n_collapsed;          /* converged states with sides at zero length (resolved cusps) */
     double *dev_mean, *dev_max; /* [n] */
     int *cls;                   /* [n] 1 compatible, 0 incompatible, -1 unconverged */
     int *all_match;             /* [n] 1/0, -1 unconverged */

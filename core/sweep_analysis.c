@@ -27,6 +27,7 @@ void ev_sweep_analysis_data_free(ev_sweep_analysis_data *d)
     free(d->max_force);
     free(d->w);
     free(d->refined);
+    free(d->collapsed_sides);
     free(d->iterations);
     ev_tissue_free(d->input);
     free(d);
@@ -147,7 +148,8 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
         (st = read_matrix(f, "/sweep/cell_area", n, &d->nc, 0, &d->cell_area)) ||
         (st = read_vec(f, "/sweep/height", n, 0, &d->height)) ||
         (st = read_vec(f, "/sweep/max_force", n, 0, &d->max_force)) || (st = read_vec(f, "/sweep/w", n, 0, &d->w)) ||
-        (st = read_flags(f, "/sweep/refined", n, 0, &d->refined)))
+        (st = read_flags(f, "/sweep/refined", n, 0, &d->refined)) ||
+        (st = read_flags(f, "/sweep/collapsed_sides", n, 0, &d->collapsed_sides)))
         goto fail;
     for (int i = 0; i < n; i++) {
         if (!isfinite(d->control[i]) || !isfinite(d->p0[i])) {
@@ -328,6 +330,7 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
             r->n_unconverged++;
             continue;
         }
+        if (d->collapsed_sides && d->collapsed_sides[i]) r->n_collapsed++;
         r->cls[i] = r->dev_mean[i] < thr;
         r->all_match[i] = r->dev_max[i] < thr;
         r->n_compatible += r->cls[i];

@@ -64,6 +64,12 @@ int main(void)
         /* make the unconverged row's cells lag behind p0 */
         if (d)
             for (int k = 0; k < NC; k++) d->cell_p[(size_t)(N - 1) * NC + k] = q6 + 0.01;
+        /* collapsed sides (0.4.0): counted in converged rows only; files without the dataset give none */
+        CHECK(d && d->collapsed_sides == NULL, "a file without /sweep/collapsed_sides has none");
+        if (d && (d->collapsed_sides = calloc(N, sizeof *d->collapsed_sides))) {
+            d->collapsed_sides[2] = 1;
+            d->collapsed_sides[N - 1] = 2;
+        }
         ev_sweep_analysis_result *r = NULL;
         CHECK(d && ev_sweep_analysis_run(d, EV_SWEEP_ANALYSIS_THRESHOLD, NAN, -1, NAN, 10, &r) == EV_OK, "run: %s",
               ev_error_message());
@@ -79,6 +85,7 @@ int main(void)
             CHECK_CLOSE(r->q_star_extrap, q6, 1e-9, "extrapolated q*");
             CHECK(r->n_unconverged == 1 && r->cls[N - 1] == -1, "the unconverged row is not classified");
             CHECK(r->n_refined == NR + 1, "refined rows counted: %d", r->n_refined);
+            CHECK(r->n_collapsed == 1, "converged rows with collapsed sides: %d", r->n_collapsed);
             CHECK_CLOSE(r->q_star_thr_lo, r->q_star, 1e-6, "q* insensitive to threshold/10");
             CHECK_CLOSE(r->q_star_thr_hi, r->q_star, 1e-5, "q* insensitive to threshold*10");
             CHECK_CLOSE(r->xi_star, q6 / 4, 1e-4, "xi* = q*/4");
