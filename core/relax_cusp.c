@@ -11,16 +11,17 @@
 
 int ev_relax_collapsed_sides(const ev_relax *r) { return r->ncollapsed; }
 
-/* The edges of r->t shorter than EV_RELAX_CUSP_CONTRACT sqrt(A) into list
- * [ne]; returns their number. */
-static int collapsed_list(const ev_relax *r, int *list)
+/* The edges of r->t shorter than EV_RELAX_CUSP_CONTRACT sqrt(A) (exact: of
+ * length exactly 0, i.e. contracted) into list [ne]; returns their number. */
+static int collapsed_list(const ev_relax *r, int *list, int exact)
 {
     const ev_tissue *t = r->t;
-    const double tiny = EV_RELAX_CUSP_CONTRACT * sqrt(ev_relax_box_area(t) / t->nc);
+    const double tiny = exact ? 0.0 : EV_RELAX_CUSP_CONTRACT * sqrt(ev_relax_box_area(t) / t->nc);
     int n = 0;
     for (int e = 0; e < t->ne; e++) {
         double d[2];
-        if (ev_edge_vector(t, e, t->pos, d) < tiny) list[n++] = e;
+        const double len = ev_edge_vector(t, e, t->pos, d);
+        if (exact ? len == 0.0 : len < tiny) list[n++] = e;
     }
     return n;
 }
@@ -160,7 +161,7 @@ int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long 
     }
     memcpy(keep, t->pos, nv2 * sizeof *keep);
     const double keep_h = t->height;
-    int n = collapsed_list(r, list);
+    int n = collapsed_list(r, list, 0);
     if (n == 0) goto done;
     double fsub = INFINITY;
     int ok = relax_contracted(r, list, n, iterations, &fsub);
@@ -169,7 +170,7 @@ int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long 
         goto done;
     }
     if (ok == 0) goto done;
-    n = collapsed_list(r, list); /* nested contractions may have closed more sides */
+    n = collapsed_list(r, list, 1); /* the contracted sides, and those of nested contractions */
     double excess = INFINITY;
     int sg = subgradient(r, list, n, &excess, open);
     if (sg && sg != EV_ENOCONV) {
