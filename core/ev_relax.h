@@ -21,7 +21,8 @@
  * dW/dln(lambda) / sqrt(nv) (a collective coordinate moved with the mean
  * vertex mobility; this keeps its stiffness comparable to a vertex's).
  *
- * Topology is fixed: no T1 transitions. */
+ * Topology is fixed: no T1 transitions (with params cusps a side may end at
+ * zero length, a vertex of degree 4: see "Collapsed sides" below). */
 #ifndef EV_RELAX_H
 #define EV_RELAX_H
 

@@ -391,7 +391,8 @@ int main(int argc, char **argv)
     }
     AD("refine", refine);
     AD("threshold", threshold);
-    AS("topology", "fixed (no T1 transitions)");
+    AS("topology", cusps_on ? "fixed (no T1 transitions; a side may end at zero length, a vertex of degree 4)"
+                            : "fixed (no T1 transitions)");
     AI("t1_transitions", 0);
     AI("n_cells", t->nc);
     AI("n_vertices", t->nv);
