@@ -35,8 +35,8 @@ run() { # label, args...
     rc=$?
     nwarn=$(grep -c "NOT converged" "$T/err")
     set -- $(tail -n 1 "$T/time") # (a first line "Command exited with non-zero status N" when rc != 0)
-    its=$(/usr/bin/python3 -c "import h5py; s=h5py.File('$T/out.h5')['sweep']; print(int(s['iterations'][:].sum()), len(s['iterations']), int(s['converged'][:].sum()), '%.2g' % s['max_force'][:].max())" 2>/dev/null)
-    printf "%-34s rc=%d wall %7.2f s cpu %7.2f s  [iterations states converged max_force] %s  warnings %s\n" \
+    its=$(/usr/bin/python3 -c "import h5py; s=h5py.File('$T/out.h5')['sweep']; c=s['collapsed_sides'][:] if 'collapsed_sides' in s else [0]; print(int(s['iterations'][:].sum()), len(s['iterations']), int(s['converged'][:].sum()), '%.2g' % s['max_force'][:].max(), int((c > 0).sum()))" 2>/dev/null)
+    printf "%-34s rc=%d wall %7.2f s cpu %7.2f s  [iterations states converged max_force with-collapsed-sides] %s  warnings %s\n" \
         "$label" "$rc" "$1" "$2" "$its" "$nwarn"
 }
 METHODS=${METHODS:-fire newton lbfgs cg}
