@@ -12,8 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static double box_area(const ev_tissue *t) { return t->box[0] * t->box[1]; }
-
 const char *ev_relax_newton_unsupported(const ev_relax_params *p)
 {
     if (p->model == EV_MODEL_PROJECTED) return NULL;
@@ -186,14 +184,14 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     r->p0 = NAN;
     r->xi = p->xi;
     if (p->model == EV_MODEL_PROJECTED) {
-        scale_inplane(r->t, sqrt(nc / box_area(r->t)));
+        scale_inplane(r->t, sqrt(nc / ev_relax_box_area(r->t)));
         r->t->height = NAN;
         r->ndof = (size_t)2 * nv;
         r->npair = (size_t)nv;
     } else {
         double xi = isfinite(p->xi) ? p->xi : 1.0;
         double A = ev_theory_area(xi);
-        scale_inplane(r->t, sqrt(nc * A / box_area(r->t)));
+        scale_inplane(r->t, sqrt(nc * A / ev_relax_box_area(r->t)));
         r->t->height = 1.0 / A;
         r->npair = (size_t)(asym ? 2 : 1) * nv;
         r->ib = (size_t)2 * nv;
@@ -247,7 +245,6 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
             ev_error_set(EV_EINVAL, "%s", why);
             goto fail;
         }
-        const int nl = layers(r);
         r->K = ev_hessian_pattern_layers(r->t, nl);
         if (r->K) r->hmap = ev_hessian_map_alloc_layers(r->t, r->K, nl);
         if (!r->K || !r->hmap ||
@@ -297,7 +294,7 @@ const ev_tissue *ev_relax_tissue(const ev_relax *r) { return r->t; }
 int ev_relax_perturb(ev_relax *r)
 {
     gsl_rng *rng = r->rng;
-    double a = r->p.perturb * sqrt(box_area(r->t) / r->t->nc);
+    double a = r->p.perturb * sqrt(ev_relax_box_area(r->t) / r->t->nc);
     if (!(a > 0)) return EV_OK;
     for (int i = 0; i < 2 * r->t->nv; i++) r->t->pos[i] += a * (2.0 * gsl_rng_uniform(rng) - 1.0);
     if (r->t->pos_basal)
@@ -317,7 +314,7 @@ int ev_relax_set_control(ev_relax *r, int control, double value)
             r->xi = value;
             r->p0 = ev_theory_p0(value, r->p.vae.S0, r->p.vae.gamma);
         } else {
-            double Anew = ev_theory_area(value), Aold = box_area(r->t) / r->t->nc;
+            double Anew = ev_theory_area(value), Aold = ev_relax_box_area(r->t) / r->t->nc;
             scale_inplane(r->t, sqrt(Anew / Aold));
             r->t->height *= Aold / Anew;
         }
@@ -479,7 +476,7 @@ int ev_relax_observe(ev_relax *r, int control, double value, ev_sweep_row *row)
 {
     const ev_tissue *t = r->t;
     const int nc = t->nc, proj = r->p.model == EV_MODEL_PROJECTED;
-    const double Abar = box_area(t) / nc, sA = sqrt(Abar);
+    const double Abar = ev_relax_box_area(t) / nc, sA = sqrt(Abar);
     const double S0 = r->p.vae.S0, gamma = r->p.vae.gamma;
     row->control = value;
     (void)control;
@@ -569,7 +566,7 @@ static void predict(ev_relax *r, const ev_sweep_row *a, const ev_sweep_row *b, d
         const int nc = t->nc;
         double eb = b->height * b->box[0] * b->box[1] / nc, ea = a->height * a->box[0] * a->box[1] / nc;
         double eta = eb + theta * (eb - ea);
-        if (eta > 0) t->height = eta * nc / box_area(t);
+        if (eta > 0) t->height = eta * nc / ev_relax_box_area(t);
     }
     ev_tissue_wrap(t);
 }
