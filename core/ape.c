@@ -33,8 +33,8 @@ static inline int side_offset(const ev_ape_work *w, int c, int j) { return w->bo
 /* Rows (sides) that block b of the table has room for. */
 static inline int block_cap(const ev_ape_work *w, int b) { return (w->boff[b + 1] - w->boff[b]) / 4; }
 
-/* Offset (in doubles) of the side entry that holds zeros (cell sides beyond cell_n). */
-static inline int zero_entry(const ev_ape_work *w) { return 8 * w->ne; }
+/* Code of the side entry that holds zeros (cell sides beyond cell_n). */
+static inline int zero_entry(const ev_ape_work *w) { return 4 * w->ne; }
 
 static inline int nblocks(int nc) { return (nc + 3) / 4; }
 
@@ -55,29 +55,16 @@ static inline double min_image1(double x, double L)
     return x;
 }
 
-/* Side entries of edge e: (d, l) for its left cell, (-d, l) for its right
- * (their fourth doubles: l again, unused). */
-static inline void side_store(ev_ape_work *w, int e, double dx, double dy, double l)
-{
-    double *r = w->es + 8 * (size_t)e;
-    r[0] = dx;
-    r[1] = dy;
-    r[2] = r[3] = l;
-    r[4] = -dx;
-    r[5] = -dy;
-    r[6] = r[7] = l;
-}
-
 void ev_ape_edge_vector1(const ev_tissue *t, const double *p, ev_ape_work *w, int e)
 {
     int a = t->edge_v[2 * e], b = t->edge_v[2 * e + 1];
     double dx = min_image1(p[2 * b] - p[2 * a], t->box[0]);
     double dy = min_image1(p[2 * b + 1] - p[2 * a + 1], t->box[1]);
     double l = sqrt(dx * dx + dy * dy);
-    w->d[2 * e] = dx;
-    w->d[2 * e + 1] = dy;
-    w->len[e] = l;
-    side_store(w, e, dx, dy, l);
+    double *r = w->es + 4 * (size_t)e;
+    r[0] = dx;
+    r[1] = dy;
+    r[2] = r[3] = l;
 }
 
 /* Area and perimeter of cell c from its side entries. */
@@ -86,8 +73,12 @@ static inline void cell1(const ev_ape_work *w, int c, int n)
     const int *q = w->sidx + side_offset(w, c, 0);
     double X = 0.0, Y = 0.0, A = 0.0, P = 0.0;
     for (int j = 0; j < n; j++, q += 4) {
-        const double *s = w->es + *q;
+        const double *s = w->es + (*q & ~1);
         double sx = s[0], sy = s[1];
+        if (*q & 1) { /* the right cell's side: -d_e */
+            sx = -sx;
+            sy = -sy;
+        }
         A += X * sy - Y * sx;
         X += sx;
         Y += sy;
@@ -121,7 +112,8 @@ static inline void contrib1(const ev_tissue *t, const grad_const *k, const doubl
     double T = 2.0 * (w->perim[cl] + w->perim[cr] - k->P02);
     if (tension) T += tension[e];
     double ca = k->kAh * (w->area[cl] - w->area[cr]); /* (c_L - c_R)/2 */
-    double dx = w->d[2 * e], dy = w->d[2 * e + 1], l = w->len[e];
+    const double *r = w->es + 4 * (size_t)e;
+    double dx = r[0], dy = r[1], l = r[2];
     double s = l > 0.0 ? T / l : 0.0;
     double ux = s * dx, uy = s * dy;    /* T u */
     double rx = ca * dy, ry = -ca * dx; /* (c_L - c_R)/2 rot(d) */
@@ -177,22 +169,19 @@ static inline __m128d min_image2(__m128d d, __m128d L, __m128d H, __m128d NH, __
     return d;
 }
 
-/* Side entries of edge e from (dx, dy) and lane `hi` of a length pair. */
+/* Side entry of edge e from (dx, dy) and lane `hi` of a length pair. */
 static inline void side_store2(double *es, int e, __m128d d, __m128d l, int hi)
 {
-    double *r = es + 8 * (size_t)e;
-    __m128d ll = hi ? _mm_unpackhi_pd(l, l) : _mm_unpacklo_pd(l, l);
+    double *r = es + 4 * (size_t)e;
     _mm_storeu_pd(r, d);
-    _mm_storeu_pd(r + 2, ll);
-    _mm_storeu_pd(r + 4, _mm_xor_pd(d, _mm_set1_pd(-0.0)));
-    _mm_storeu_pd(r + 6, ll);
+    _mm_storeu_pd(r + 2, hi ? _mm_unpackhi_pd(l, l) : _mm_unpacklo_pd(l, l));
 }
 
-/* Append the edges in [e0, e1) with len < lth to the list. */
-static int list_short(const double *len, int e0, int e1, double lth, int *list, int n)
+/* Append the edges in [e0, e1) with l_e < lth to the list. */
+static int list_short(const ev_ape_work *w, int e0, int e1, double lth, int *list, int n)
 {
     for (int e = e0; e < e1; e++)
-        if (len[e] < lth) list[n++] = e;
+        if (ev_ape_edge_len(w, e) < lth) list[n++] = e;
     return n;
 }
 
@@ -203,7 +192,7 @@ static int edges_sse2(const ev_tissue *t, const double *p, ev_ape_work *w, doubl
     const __m128d L = _mm_loadu_pd(t->box), H = _mm_mul_pd(_mm_set1_pd(0.5), L);
     const __m128d NH = _mm_sub_pd(_mm_setzero_pd(), H), NL = _mm_sub_pd(_mm_setzero_pd(), L);
     const __m128d LT = _mm_set1_pd(lth);
-    double *restrict d = w->d, *restrict len = w->len, *restrict es = w->es;
+    double *restrict es = w->es;
     int e = 0, ns = *nshort, ne = t->ne;
     unsigned m = 0;
     for (; e + 1 < ne; e += 2) {
@@ -214,18 +203,15 @@ static int edges_sse2(const ev_tissue *t, const double *p, ev_ape_work *w, doubl
         d1 = min_image2(d1, L, H, NH, NL, t->box);
         __m128d q0 = _mm_mul_pd(d0, d0), q1 = _mm_mul_pd(d1, d1);
         __m128d l = _mm_sqrt_pd(_mm_add_pd(_mm_unpacklo_pd(q0, q1), _mm_unpackhi_pd(q0, q1)));
-        _mm_storeu_pd(d + 2 * e, d0);
-        _mm_storeu_pd(d + 2 * e + 2, d1);
-        _mm_storeu_pd(len + e, l);
         side_store2(es, e, d0, l, 0);
         side_store2(es, e + 1, d1, l, 1);
         m |= (unsigned)_mm_movemask_pd(_mm_cmplt_pd(l, LT)) << (e & 31);
         if ((e & 31) == 30 && m) { /* short edges among the last 32 */
-            if (shortlist) ns = list_short(len, e - 30, e + 2, lth, shortlist, ns);
+            if (shortlist) ns = list_short(w, e - 30, e + 2, lth, shortlist, ns);
             m = 0;
         }
     }
-    if (m && shortlist) ns = list_short(len, e & ~31, e, lth, shortlist, ns);
+    if (m && shortlist) ns = list_short(w, e & ~31, e, lth, shortlist, ns);
     *nshort = ns;
     return e;
 }
@@ -241,9 +227,11 @@ static int cells_sse2(const ev_tissue *t, ev_ape_work *w)
         const int *q = w->sidx + side_offset(w, c, 0);
         __m128d X = _mm_setzero_pd(), Y = X, A = X, P = X;
         for (int j = 0; j < n; j++, q += 4) {
-            const double *r0 = es + q[0], *r1 = es + q[1];
+            const double *r0 = es + (q[0] & ~1), *r1 = es + (q[1] & ~1);
+            /* sign bits of the two sides (code bit 0 -> bit 63) */
+            __m128d sg = _mm_castsi128_pd(_mm_slli_epi64(_mm_set_epi64x(q[1], q[0]), 63));
             __m128d v0 = _mm_loadu_pd(r0), v1 = _mm_loadu_pd(r1);
-            __m128d sx = _mm_unpacklo_pd(v0, v1), sy = _mm_unpackhi_pd(v0, v1);
+            __m128d sx = _mm_xor_pd(_mm_unpacklo_pd(v0, v1), sg), sy = _mm_xor_pd(_mm_unpackhi_pd(v0, v1), sg);
             A = _mm_add_pd(A, _mm_sub_pd(_mm_mul_pd(X, sy), _mm_mul_pd(Y, sx)));
             X = _mm_add_pd(X, sx);
             Y = _mm_add_pd(Y, sy);
@@ -270,9 +258,10 @@ static int contrib_sse2(const ev_tissue *t, const grad_const *k, const double *t
         __m128d T = _mm_mul_pd(two, _mm_sub_pd(_mm_add_pd(pl, pr), P02));
         if (tension) T = _mm_add_pd(T, _mm_loadu_pd(tension + e));
         __m128d ca = _mm_mul_pd(kAh, _mm_sub_pd(al, ar));
-        __m128d d0 = _mm_loadu_pd(w->d + 2 * e), d1 = _mm_loadu_pd(w->d + 2 * e + 2);
+        const double *r = w->es + 4 * (size_t)e;
+        __m128d d0 = _mm_loadu_pd(r), d1 = _mm_loadu_pd(r + 4);
         __m128d dx = _mm_unpacklo_pd(d0, d1), dy = _mm_unpackhi_pd(d0, d1);
-        __m128d l = _mm_loadu_pd(w->len + e);
+        __m128d l = _mm_unpacklo_pd(_mm_load_sd(r + 2), _mm_load_sd(r + 6));
         __m128d s = _mm_and_pd(_mm_div_pd(T, l), _mm_cmpgt_pd(l, zero));
         __m128d ux = _mm_mul_pd(s, dx), uy = _mm_mul_pd(s, dy);
         __m128d rx = _mm_mul_pd(ca, dy), ry = _mm_mul_pd(_mm_xor_pd(ca, sign), dx);
@@ -330,7 +319,7 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
     const __m256d L = _mm256_setr_pd(t->box[0], t->box[1], t->box[0], t->box[1]);
     const __m256d H = _mm256_mul_pd(_mm256_set1_pd(0.5), L), zero = _mm256_setzero_pd();
     const __m256d NH = _mm256_sub_pd(zero, H), NL = _mm256_sub_pd(zero, L), LT = _mm256_set1_pd(lth);
-    double *restrict d = w->d, *restrict len = w->len, *restrict es = w->es;
+    double *restrict es = w->es;
     int e = 0, ns = *nshort, ne = t->ne;
     for (; e + 3 < ne; e += 4) {
         const ptrdiff_t *v = ev + 2 * e;
@@ -341,28 +330,24 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
                                      _mm256_and_pd(_mm256_cmp_pd(D[k], NH, _CMP_LT_OQ), NL));
             D[k] = _mm256_sub_pd(D[k], o);
             __m256d out = _mm256_or_pd(_mm256_cmp_pd(D[k], H, _CMP_GT_OQ), _mm256_cmp_pd(D[k], NH, _CMP_LT_OQ));
-            _mm256_storeu_pd(d + 2 * e + 4 * k, D[k]);
             if (__builtin_expect(_mm256_movemask_pd(out), 0)) {
-                double *x = d + 2 * e + 4 * k;
+                double x[4];
+                _mm256_storeu_pd(x, D[k]);
                 for (int i = 0; i < 4; i++) x[i] = min_image_rest(x[i], t->box[i & 1]);
                 D[k] = _mm256_loadu_pd(x);
             }
         }
         __m256d q = _mm256_hadd_pd(_mm256_mul_pd(D[0], D[0]), _mm256_mul_pd(D[1], D[1])); /* l0 l2 l1 l3 squared */
         __m256d l = _mm256_permute4x64_pd(_mm256_sqrt_pd(q), 0xd8);
-        _mm256_storeu_pd(len + e, l);
-        /* side entries straight from the registers, contiguous for the four
-         * edges: (x, y, l, l) and (-x, -y, l, l) of each */
-        const __m256d sign = _mm256_setr_pd(-0.0, -0.0, 0.0, 0.0);
+        /* side entries (x, y, l, l) straight from the registers, contiguous
+         * for the four edges */
         const __m128d dv[4] = {_mm256_castpd256_pd128(D[0]), _mm256_extractf128_pd(D[0], 1), _mm256_castpd256_pd128(D[1]),
                                _mm256_extractf128_pd(D[1], 1)};
         const __m128d lv[2] = {_mm256_castpd256_pd128(l), _mm256_extractf128_pd(l, 1)};
-        double *r = es + 8 * (size_t)e;
-        for (int i = 0; i < 4; i++, r += 8) {
+        double *r = es + 4 * (size_t)e;
+        for (int i = 0; i < 4; i++, r += 4) {
             __m128d ll = (i & 1) ? _mm_unpackhi_pd(lv[i >> 1], lv[i >> 1]) : _mm_unpacklo_pd(lv[i >> 1], lv[i >> 1]);
-            __m256d row = _mm256_insertf128_pd(_mm256_castpd128_pd256(dv[i]), ll, 1);
-            _mm256_storeu_pd(r, row);
-            _mm256_storeu_pd(r + 4, _mm256_xor_pd(row, sign));
+            _mm256_storeu_pd(r, _mm256_insertf128_pd(_mm256_castpd128_pd256(dv[i]), ll, 1));
         }
         int m = _mm256_movemask_pd(_mm256_cmp_pd(l, LT, _CMP_LT_OQ));
         if (__builtin_expect(m, 0) && shortlist)
@@ -385,12 +370,15 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
         const int *q = w->sidx + side_offset(w, c, 0);
         __m256d X = _mm256_setzero_pd(), Y = X, A = X, P = X;
         for (int j = 0; j < n; j++, q += 4) {
-            /* rows (x, y, l, .) of the four cells' side j, transposed */
-            __m256d r0 = _mm256_loadu_pd(es + q[0]), r1 = _mm256_loadu_pd(es + q[1]);
-            __m256d r2 = _mm256_loadu_pd(es + q[2]), r3 = _mm256_loadu_pd(es + q[3]);
-            __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1); /* x0 x1 l0 l1, y0 y1 . . */
+            /* rows (x, y, l, l) of the four cells' side j, transposed, and
+             * their signs (code bit 0 -> bit 63) */
+            __m256d sg = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_cvtepi32_epi64(_mm_loadu_si128((const __m128i *)q)), 63));
+            __m256d r0 = _mm256_loadu_pd(es + (q[0] & ~1)), r1 = _mm256_loadu_pd(es + (q[1] & ~1));
+            __m256d r2 = _mm256_loadu_pd(es + (q[2] & ~1)), r3 = _mm256_loadu_pd(es + (q[3] & ~1));
+            __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1); /* x0 x1 l0 l1, y0 y1 l0 l1 */
             __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-            __m256d sx = _mm256_permute2f128_pd(t0, t2, 0x20), sy = _mm256_permute2f128_pd(t1, t3, 0x20);
+            __m256d sx = _mm256_xor_pd(_mm256_permute2f128_pd(t0, t2, 0x20), sg);
+            __m256d sy = _mm256_xor_pd(_mm256_permute2f128_pd(t1, t3, 0x20), sg);
             A = _mm256_add_pd(A, _mm256_sub_pd(_mm256_mul_pd(X, sy), _mm256_mul_pd(Y, sx)));
             X = _mm256_add_pd(X, sx);
             Y = _mm256_add_pd(Y, sy);
@@ -408,14 +396,14 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
 
 /* As contrib_sse2, four edges per iteration in lane order (0, 2, 1, 3), the
  * order in which unpacking (x0, y0, x1, y1), (x2, y2, x3, y3) leaves them. */
-AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w, int e0)
+AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
 {
     const int *ec = t->edge_c;
     const double *restrict ap = w->ap;
     const __m256d two = _mm256_set1_pd(2.0), P02 = _mm256_set1_pd(k->P02), kAh = _mm256_set1_pd(k->kAh);
     const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
     double *restrict g = w->contrib;
-    int e = e0;
+    int e = 0;
     for (; e + 3 < t->ne; e += 4) {
         const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 cl2 cr2 cl3 cr3 */
         /* (area, perim) pairs of the left / right cells of edges 0, 1 and 2, 3;
@@ -427,9 +415,11 @@ AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const doub
         __m256d T = _mm256_mul_pd(two, _mm256_sub_pd(_mm256_add_pd(pl, pr), P02));
         if (tension) T = _mm256_add_pd(T, _mm256_permute4x64_pd(_mm256_loadu_pd(tension + e), 0xd8));
         __m256d ca = _mm256_mul_pd(kAh, _mm256_sub_pd(al, ar));
-        __m256d d01 = _mm256_loadu_pd(w->d + 2 * e), d23 = _mm256_loadu_pd(w->d + 2 * e + 4);
+        /* (x, y) and (l, l) of edges 0, 1 and 2, 3 from their side entries */
+        const double *r = w->es + 4 * (size_t)e;
+        __m256d d01 = pair2(r, 0, 4), d23 = pair2(r, 8, 12), n01 = pair2(r, 2, 6), n23 = pair2(r, 10, 14);
         __m256d dx = _mm256_unpacklo_pd(d01, d23), dy = _mm256_unpackhi_pd(d01, d23);
-        __m256d l = _mm256_permute4x64_pd(_mm256_loadu_pd(w->len + e), 0xd8);
+        __m256d l = _mm256_unpacklo_pd(n01, n23);
         __m256d s = _mm256_and_pd(_mm256_div_pd(T, l), _mm256_cmp_pd(l, zero, _CMP_GT_OQ));
         __m256d ux = _mm256_mul_pd(s, dx), uy = _mm256_mul_pd(s, dy);
         __m256d rx = _mm256_mul_pd(ca, dy), ry = _mm256_mul_pd(_mm256_xor_pd(ca, sign), dx);
@@ -468,62 +458,6 @@ AVX2 static int descend_avx2_deg3(const ev_tissue *t, ev_ape_work *w, double *re
 }
 #undef AVX2
 
-/* ---- AVX-512 variant of the contribution pass (8 lanes) ---- */
-#define AVX512 __attribute__((target("avx512f,avx512dq")))
-
-/* (p[i0], p[i0+1], p[i1], p[i1+1], ..., p[i3+1]): four pairs, offsets in doubles. */
-AVX512 static inline __m512d quad2(const double *p, ptrdiff_t i0, ptrdiff_t i1, ptrdiff_t i2, ptrdiff_t i3)
-{
-    __m512d r = _mm512_castpd128_pd512(_mm_loadu_pd(p + i0));
-    r = _mm512_insertf64x2(r, _mm_loadu_pd(p + i1), 1);
-    r = _mm512_insertf64x2(r, _mm_loadu_pd(p + i2), 2);
-    return _mm512_insertf64x2(r, _mm_loadu_pd(p + i3), 3);
-}
-
-/* As contrib_avx2, eight edges per iteration in the lane order
- * (0, 4, 1, 5, 2, 6, 3, 7) that unpacking the pairs of edges 0-3 and 4-7
- * leaves; every lane does contrib1's operations. */
-AVX512 static int contrib_avx512(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
-{
-    const int *ec = t->edge_c;
-    const double *restrict ap = w->ap;
-    const __m512d two = _mm512_set1_pd(2.0), P02 = _mm512_set1_pd(k->P02), kAh = _mm512_set1_pd(k->kAh);
-    const __m512d zero = _mm512_setzero_pd();
-    const __m512i sign = _mm512_set1_epi64(INT64_MIN);
-    const __m512i order = _mm512_setr_epi64(0, 4, 1, 5, 2, 6, 3, 7);
-    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
-    double *restrict g = w->contrib;
-    int e = 0;
-    for (; e + 7 < t->ne; e += 8) {
-        const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 ... cl7 cr7 */
-#define AP(j) (2 * (ptrdiff_t)c[j])
-        __m512d l03 = quad2(ap, AP(0), AP(2), AP(4), AP(6)), l47 = quad2(ap, AP(8), AP(10), AP(12), AP(14));
-        __m512d r03 = quad2(ap, AP(1), AP(3), AP(5), AP(7)), r47 = quad2(ap, AP(9), AP(11), AP(13), AP(15));
-#undef AP
-        __m512d al = _mm512_unpacklo_pd(l03, l47), pl = _mm512_unpackhi_pd(l03, l47);
-        __m512d ar = _mm512_unpacklo_pd(r03, r47), pr = _mm512_unpackhi_pd(r03, r47);
-        __m512d T = _mm512_mul_pd(two, _mm512_sub_pd(_mm512_add_pd(pl, pr), P02));
-        if (tension) T = _mm512_add_pd(T, _mm512_permutexvar_pd(order, _mm512_loadu_pd(tension + e)));
-        __m512d ca = _mm512_mul_pd(kAh, _mm512_sub_pd(al, ar));
-        __m512d d03 = _mm512_loadu_pd(w->d + 2 * e), d47 = _mm512_loadu_pd(w->d + 2 * e + 8);
-        __m512d dx = _mm512_unpacklo_pd(d03, d47), dy = _mm512_unpackhi_pd(d03, d47);
-        __m512d l = _mm512_permutexvar_pd(order, _mm512_loadu_pd(w->len + e));
-        __m512d s = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(l, zero, _CMP_GT_OQ), _mm512_div_pd(T, l));
-        __m512d ux = _mm512_mul_pd(s, dx), uy = _mm512_mul_pd(s, dy);
-        __m512d nca = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(ca), sign));
-        __m512d rx = _mm512_mul_pd(ca, dy), ry = _mm512_mul_pd(nca, dx);
-        __m512d tx = _mm512_sub_pd(rx, ux), ty = _mm512_sub_pd(ry, uy), hx = _mm512_add_pd(rx, ux), hy = _mm512_add_pd(ry, uy);
-        __m512d t03 = _mm512_unpacklo_pd(tx, ty), h03 = _mm512_unpacklo_pd(hx, hy); /* (x, y) of edges 0..3 */
-        __m512d t47 = _mm512_unpackhi_pd(tx, ty), h47 = _mm512_unpackhi_pd(hx, hy); /* edges 4..7 */
-        double *o = g + 4 * (size_t)e; /* per edge: tail (x, y), head (x, y) */
-        _mm512_storeu_pd(o, _mm512_permutex2var_pd(t03, lo, h03));
-        _mm512_storeu_pd(o + 8, _mm512_permutex2var_pd(t03, hi, h03));
-        _mm512_storeu_pd(o + 16, _mm512_permutex2var_pd(t47, lo, h47));
-        _mm512_storeu_pd(o + 24, _mm512_permutex2var_pd(t47, hi, h47));
-    }
-    return e;
-}
-#undef AVX512
 
 #endif /* APE_X86 */
 
@@ -537,7 +471,7 @@ int ev_ape_edge_vectors(const ev_tissue *t, const double *p, ev_ape_work *w, dou
 #endif
     for (; e < t->ne; e++) {
         ev_ape_edge_vector1(t, p, w, e);
-        if (shortlist && w->len[e] < lth) shortlist[ns++] = e;
+        if (shortlist && ev_ape_edge_len(w, e) < lth) shortlist[ns++] = e;
     }
     return ns;
 }
@@ -552,15 +486,16 @@ void ev_ape_cell_geometry(const ev_tissue *t, ev_ape_work *w)
 }
 
 double ev_ape_energy_geom(const ev_tissue *t, const ev_ape_params *par, const double *tension,
-                          const double *len, const double *area, const double *perim)
+                          const ev_ape_work *w)
 {
+    const double *area = w->area, *perim = w->perim;
     double E = 0.0;
     for (int c = 0; c < t->nc; c++) {
         double da = area[c] - 1.0, dp = perim[c] - par->P0;
         E += par->kA * da * da + dp * dp;
     }
     if (tension)
-        for (int e = 0; e < t->ne; e++) E += tension[e] * len[e];
+        for (int e = 0; e < t->ne; e++) E += tension[e] * ev_ape_edge_len(w, e);
     return E;
 }
 
@@ -569,8 +504,7 @@ static void contributions(const ev_tissue *t, const ev_ape_params *par, const do
     grad_const k = grad_const_make(par);
     int e = 0;
 #if APE_X86
-    if (ev_cpu_avx512()) e = contrib_avx512(t, &k, tension, w);
-    e = ev_cpu_avx2() ? contrib_avx2(t, &k, tension, w, e) : contrib_sse2(t, &k, tension, w);
+    e = ev_cpu_avx2() ? contrib_avx2(t, &k, tension, w) : contrib_sse2(t, &k, tension, w);
 #endif
     for (; e < t->ne; e++) contrib1(t, &k, tension, w, e);
 }
@@ -604,21 +538,19 @@ void ev_ape_descend(const ev_tissue *t, const ev_ape_params *par, const double *
 ev_ape_work *ev_ape_work_alloc(int ne, int nc)
 {
     ev_ape_work *w = calloc(1, sizeof *w);
-    if (!w || ne < 0 || nc < 0 || ne > INT_MAX / 8 - 1) goto fail; /* side-entry offsets 8 ne fit an int */
+    if (!w || ne < 0 || nc < 0 || ne > INT_MAX / 8 - 1) goto fail; /* side codes 4 ne + 1 and vh codes fit an int */
     w->ne = ne;
     w->nc = nc;
     size_t nc4 = 4 * (size_t)nblocks(nc);
-    w->d = calloc((size_t)ne * 2 + 2, sizeof *w->d);
-    w->len = calloc((size_t)ne + 1, sizeof *w->len);
     w->area = calloc(nc4 + 1, sizeof *w->area);
     w->perim = calloc(nc4 + 1, sizeof *w->perim);
     w->ap = calloc(2 * nc4 + 2, sizeof *w->ap);
     w->boff = calloc((size_t)nblocks(nc) + 1, sizeof *w->boff); /* side table: by ev_ape_work_bind */
-    w->es = calloc(8 * (size_t)ne + 4, sizeof *w->es);           /* row 2 ne: the zero row */
+    w->es = calloc(4 * (size_t)ne + 4, sizeof *w->es);           /* row ne: the zero row */
     w->pv = calloc((size_t)ne * 2 + 1, sizeof *w->pv);
     w->contrib = calloc((size_t)ne * 4 + 4, sizeof *w->contrib);
     w->vh = calloc((size_t)ne * 2 + 1, sizeof *w->vh);
-    if (!w->d || !w->len || !w->area || !w->perim || !w->ap || !w->boff || !w->es || !w->pv || !w->contrib || !w->vh) goto fail;
+    if (!w->area || !w->perim || !w->ap || !w->boff || !w->es || !w->pv || !w->contrib || !w->vh) goto fail;
     return w;
 fail:
     ev_ape_work_free(w);
@@ -629,8 +561,6 @@ fail:
 void ev_ape_work_free(ev_ape_work *w)
 {
     if (!w) return;
-    free(w->d);
-    free(w->len);
     free(w->area);
     free(w->perim);
     free(w->ap);
@@ -644,15 +574,15 @@ void ev_ape_work_free(ev_ape_work *w)
     free(w);
 }
 
-/* Side-table rows of cell c: the offsets of its sides' entries (8 e for the
- * left cell of edge e, 8 e + 4 for the right), the zero entry beyond them (up
- * to its block's capacity). Requires cell_n[c] <= block_cap(w, c / 4). */
+/* Side-table rows of cell c: the codes of its sides (4 e for the left cell of
+ * edge e, 4 e + 1 for the right), the zero entry beyond them (up to its
+ * block's capacity). Requires cell_n[c] <= block_cap(w, c / 4). */
 static void set_sides(ev_ape_work *w, const ev_tissue *t, int c)
 {
     int n = t->cell_n[c], cap = block_cap(w, c >> 2);
     const int *ce = t->cell_e + (size_t)c * S;
     for (int j = 0; j < cap; j++)
-        w->sidx[side_offset(w, c, j)] = j < n ? 8 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 4) : zero_entry(w);
+        w->sidx[side_offset(w, c, j)] = j < n ? 4 * ce[j] + (t->edge_c[2 * ce[j]] == c ? 0 : 1) : zero_entry(w);
 }
 
 /* Lay the side table out for t's current side counts (block b gets
@@ -748,5 +678,5 @@ double ev_ape_energy(const ev_tissue *t, const double *p, const ev_ape_params *p
     ev_ape_edge_vectors(t, p, w, 0.0, NULL);
     ev_ape_cell_geometry(t, w);
     if (grad) ev_ape_gradient(t, par, tension, w, grad);
-    return ev_ape_energy_geom(t, par, tension, w->len, w->area, w->perim);
+    return ev_ape_energy_geom(t, par, tension, w);
 }

@@ -8,12 +8,12 @@
  * image of its end points' difference).
  *
  * The evaluation is organised in four passes over contiguous arrays:
- *   1. edges: d_e = minimg(r_head - r_tail), l_e = |d_e|; each edge also
- *      writes the side entries (d_e, l_e) for its left cell and (-d_e, l_e)
- *      for its right cell (below);
+ *   1. edges: d_e = minimg(r_head - r_tail), l_e = |d_e|, written as the
+ *      edge's side entry (d_e, l_e) (below);
  *   2. cells: areas (shoelace on the cumulated side vectors, from the cell's
  *      first vertex) and perimeters (sums of l_e) from the side entries that
- *      the cell-side table lists, four cells side by side;
+ *      the cell-side table lists (d_e for e's left cell, -d_e for its right),
+ *      four cells side by side;
  *   3. edges: with c_k = 2 kA (A_k - 1) and
  *      T_e = dgamma_e + 2 (P_L - P0) + 2 (P_R - P0) (L, R = cells left and
  *      right of e), u_e = d_e / l_e and rot(d) = (d_y, -d_x), the edge's
@@ -26,23 +26,22 @@
  *      increasing edge index (so the sums do not depend on the pass order).
  * Every floating-point operation and the order of every sum are fixed by
  * these formulas (no reassociation, no fused multiply-add), so the SIMD
- * kernels (SSE2 on x86-64, AVX2 where the processor has it, AVX-512 for pass 3) and the scalar
+ * kernels (SSE2 on x86-64, AVX2 where the processor has it) and the scalar
  * ones give the same bits.
  *
- * Cell-side table (layout contract). Side entries: es[2e] = (d_e, len_e,
- * len_e) and es[2e + 1] = (-d_e, len_e, len_e), four doubles each (the
- * fourth unused), written by the edge passes (contiguous stores), the row
- * es[2 ne] (ne: the workspace's edge capacity) all zero. Cells go in
- * blocks of four (block b = c / 4 holds cells 4b .. 4b+3); block b owns
- * rows j = 0 .. cap_b - 1 of 4 ints each,
+ * Side entries (layout contract): es[e] = (d_e.x, d_e.y, l_e, l_e), four
+ * doubles per edge, written by the edge passes (one contiguous store per
+ * edge), the row es[ne] (ne: the workspace's edge capacity) all zero.
+ * Cell-side table: cells go in blocks of four (block b = c / 4 holds cells
+ * 4b .. 4b+3); block b owns rows j = 0 .. cap_b - 1 of 4 ints each,
  * starting at boff[b] (cap_b = (boff[b+1] - boff[b]) / 4):
  *     sidx[boff[c/4] + 4 j + c%4]
- * is the offset in es (in doubles) of side j (vertex j -> j+1) of cell c:
- * 8e when c is edge e's left cell, 8e + 4 when its right, 8 ne (the zero
- * row) for j >= cell_n[c].
- * The cell passes read four cells' side j together. Every cell of block b
- * has cell_n <= cap_b; cap_b is the largest side count in the block plus
- * one spare row when the table is laid out (at most EV_MAX_SIDES). The
+ * codes side j (vertex j -> j+1) of cell c: 4e when c is edge e's left cell
+ * (the side is +d_e), 4e + 1 when its right (-d_e), 4 ne (the zero row) for
+ * j >= cell_n[c]; code & ~1 is the entry's offset in es (in doubles), bit 0
+ * the sign. The cell passes read four cells' side j together. Every cell of
+ * block b has cell_n <= cap_b; cap_b is the largest side count in the block
+ * plus one spare row when the table is laid out (at most EV_MAX_SIDES). The
  * table depends on the topology only; it and the per-vertex incidence lists
  * (vh_off, vh) are derived from the tissue's edge arrays by
  * ev_ape_work_bind and repaired after a T1 by ev_ape_work_rebind_cells /
@@ -51,7 +50,7 @@
  * the results are the same bits for any layout.
  *
  * Requires the tissue's derived edge arrays (ev_tissue_build_edges). Arrays:
- * d[ne][2], len[ne], area[nc], perim[nc], grad[nv][2], tension[ne] (NULL = 0). */
+ * area[nc], perim[nc], grad[nv][2], tension[ne] (NULL = 0). */
 #ifndef EV_APE_H
 #define EV_APE_H
 
@@ -70,13 +69,11 @@ typedef struct ev_ape_work {
     int ne, nc;       /* capacity [edges], [cells] */
     int nv;           /* vertices the incidence lists were made for (0: none yet) */
     int deg3;         /* 1 when every vertex is three-fold (lists at 3 v; T1s keep degrees) */
-    double *d;        /* [ne][2] edge vectors */
-    double *len;      /* [ne] edge lengths */
     double *area;     /* [nc] signed cell areas */
     double *perim;    /* [nc] cell perimeters */
-    double *ap;       /* [nc][2] (area, perim) again, interleaved for the AVX2/AVX-512 contribution
+    double *ap;       /* [nc][2] (area, perim) again, interleaved for the AVX2 contribution
                          passes; written by the AVX2 cell pass and the scalar one (SSE2 path: unused) */
-    double *es;       /* [2 ne + 1][4] side entries (see above) */
+    double *es;       /* [ne + 1][4] side entries (d_e.x, d_e.y, l_e, l_e), see above */
     int *sidx;        /* cell-side table (see above): boff[nblocks] (+1) ints in use */
     size_t sidx_n;    /* ints allocated in sidx */
     int *boff;        /* [nblocks(nc) + 1] first int of each block's rows in sidx */
@@ -104,7 +101,7 @@ int ev_ape_work_bind(ev_ape_work *w, const ev_tissue *t);
 int ev_ape_work_rebind_cells(ev_ape_work *w, const ev_tissue *t, const int *cells, int ncells);
 void ev_ape_work_rebind_vertices(ev_ape_work *w, const ev_tissue *t, const int *verts, int nverts);
 
-/* Pass 1 for all edges from positions p ([nv][2]): w->d, w->len, side entries.
+/* Pass 1 for all edges from positions p ([nv][2]): the side entries w->es.
  * If shortlist is not NULL, the edges with l_e < lth are listed there in
  * increasing order and their number returned (0 otherwise). Exact minimum
  * image for any positions; fastest when positions are wrapped into the box. */
@@ -118,7 +115,10 @@ void ev_ape_cell_geometry(const ev_tissue *t, ev_ape_work *w);
 
 /* Energy from geometry already computed (tension may be NULL). */
 double ev_ape_energy_geom(const ev_tissue *t, const ev_ape_params *par, const double *tension,
-                          const double *len, const double *area, const double *perim);
+                          const ev_ape_work *w);
+
+/* Length of edge e as the last edge pass (or ev_ape_edge_vector1) left it. */
+static inline double ev_ape_edge_len(const ev_ape_work *w, int e) { return w->es[4 * (size_t)e + 2]; }
 
 /* Passes 3 and 4: the gradient dE/dr ([nv][2], overwritten). */
 void ev_ape_gradient(const ev_tissue *t, const ev_ape_params *par, const double *tension, ev_ape_work *w,

@@ -225,7 +225,7 @@ static int do_t1s(ev_integrate *g, int nshort, double sigma)
     for (int i = 0; i < nshort; i++) {
         int e = g->shortlist[i];
         ev_ape_edge_vector1(t, t->pos, g->w, e);
-        if (!(g->w->len[e] < lth)) continue;
+        if (!(ev_ape_edge_len(g->w, e) < lth)) continue;
         /* the four cells around e and its end points (labels kept by the T1) */
         int cells[4] = {t->edge_c[2 * e], t->edge_c[2 * e + 1], -1, -1};
         int verts[2] = {t->edge_v[2 * e], t->edge_v[2 * e + 1]};
@@ -266,7 +266,7 @@ int ev_integrate_iterate(ev_integrate *g)
     /* 3. forces and Euler step */
     ev_ape_cell_geometry(t, g->w);
     if (g->step % g->history_every == 0 && !(g->nhist && g->h_time[g->nhist - 1] == ev_integrate_time(g))) {
-        double E = ev_ape_energy_geom(t, &g->ape, g->ou->x, g->w->len, g->w->area, g->w->perim);
+        double E = ev_ape_energy_geom(t, &g->ape, g->ou->x, g->w);
         int st = history_push(g, E, sigma);
         if (st) return st;
         for (int c = 0; c < t->nc; c++)
@@ -298,7 +298,7 @@ double ev_integrate_energy(ev_integrate *g)
 {
     ev_ape_edge_vectors(g->t, g->t->pos, g->w, 0.0, NULL);
     ev_ape_cell_geometry(g->t, g->w);
-    return ev_ape_energy_geom(g->t, &g->ape, g->ou->x, g->w->len, g->w->area, g->w->perim);
+    return ev_ape_energy_geom(g->t, &g->ape, g->ou->x, g->w);
 }
 
 int ev_integrate_finish(ev_integrate *g)
