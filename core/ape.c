@@ -312,15 +312,20 @@ AVX2 static inline __m256d pair2(const double *p, ptrdiff_t i, ptrdiff_t j)
     return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + i)), _mm_loadu_pd(p + j), 1);
 }
 
-/* As edges_sse2, four edges per iteration: lanes (x0, y0, x1, y1), (x2, y2, x3, y3). */
+/* As edges_sse2, four edges per iteration: lanes (x0, y0, x1, y1), (x2, y2,
+ * x3, y3). Components still outside [-L/2, L/2] after the first correction
+ * (only for positions far outside the box) are only noted in the loop; if
+ * there were any, the whole pass is redone by the scalar code (same bits). */
 AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist, int *nshort)
 {
     const ptrdiff_t *ev = w->pv;
     const __m256d L = _mm256_setr_pd(t->box[0], t->box[1], t->box[0], t->box[1]);
     const __m256d H = _mm256_mul_pd(_mm256_set1_pd(0.5), L), zero = _mm256_setzero_pd();
     const __m256d NH = _mm256_sub_pd(zero, H), NL = _mm256_sub_pd(zero, L), LT = _mm256_set1_pd(lth);
+    const __m256d absmask = _mm256_castsi256_pd(_mm256_set1_epi64x(INT64_MAX));
+    __m256d out = zero;
     double *restrict es = w->es;
-    int e = 0, ns = *nshort, ne = t->ne;
+    int e = 0, ns0 = *nshort, ns = ns0, ne = t->ne;
     for (; e + 3 < ne; e += 4) {
         const ptrdiff_t *v = ev + 2 * e;
         __m256d D[2] = {_mm256_sub_pd(pair2(p, v[1], v[3]), pair2(p, v[0], v[2])),
@@ -329,30 +334,31 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
             __m256d o = _mm256_or_pd(_mm256_and_pd(_mm256_cmp_pd(D[k], H, _CMP_GT_OQ), L),
                                      _mm256_and_pd(_mm256_cmp_pd(D[k], NH, _CMP_LT_OQ), NL));
             D[k] = _mm256_sub_pd(D[k], o);
-            __m256d out = _mm256_or_pd(_mm256_cmp_pd(D[k], H, _CMP_GT_OQ), _mm256_cmp_pd(D[k], NH, _CMP_LT_OQ));
-            if (__builtin_expect(_mm256_movemask_pd(out), 0)) {
-                double x[4];
-                _mm256_storeu_pd(x, D[k]);
-                for (int i = 0; i < 4; i++) x[i] = min_image_rest(x[i], t->box[i & 1]);
-                D[k] = _mm256_loadu_pd(x);
-            }
+            out = _mm256_or_pd(out, _mm256_cmp_pd(_mm256_and_pd(D[k], absmask), H, _CMP_GT_OQ));
         }
-        __m256d q = _mm256_hadd_pd(_mm256_mul_pd(D[0], D[0]), _mm256_mul_pd(D[1], D[1])); /* l0 l2 l1 l3 squared */
-        __m256d l = _mm256_permute4x64_pd(_mm256_sqrt_pd(q), 0xd8);
-        /* side entries (x, y, l, l) straight from the registers, contiguous
-         * for the four edges */
-        const __m128d dv[4] = {_mm256_castpd256_pd128(D[0]), _mm256_extractf128_pd(D[0], 1), _mm256_castpd256_pd128(D[1]),
-                               _mm256_extractf128_pd(D[1], 1)};
-        const __m128d lv[2] = {_mm256_castpd256_pd128(l), _mm256_extractf128_pd(l, 1)};
+        __m256d D0 = _mm256_mul_pd(D[0], D[0]), D1 = _mm256_mul_pd(D[1], D[1]);
+        /* x^2 + y^2 in the lane order (0, 2, 1, 3) that unpacking leaves */
+        __m256d l = _mm256_sqrt_pd(_mm256_add_pd(_mm256_unpacklo_pd(D0, D1), _mm256_unpackhi_pd(D0, D1)));
+        /* side entries (x, y, l, l), contiguous for the four edges */
+        __m256d l01 = _mm256_unpacklo_pd(l, l), l23 = _mm256_unpackhi_pd(l, l); /* (l0 l0 l1 l1), (l2 l2 l3 l3) */
         double *r = es + 4 * (size_t)e;
-        for (int i = 0; i < 4; i++, r += 4) {
-            __m128d ll = (i & 1) ? _mm_unpackhi_pd(lv[i >> 1], lv[i >> 1]) : _mm_unpacklo_pd(lv[i >> 1], lv[i >> 1]);
-            _mm256_storeu_pd(r, _mm256_insertf128_pd(_mm256_castpd128_pd256(dv[i]), ll, 1));
-        }
-        int m = _mm256_movemask_pd(_mm256_cmp_pd(l, LT, _CMP_LT_OQ));
-        if (__builtin_expect(m, 0) && shortlist)
+        _mm256_storeu_pd(r, _mm256_permute2f128_pd(D[0], l01, 0x20));
+        _mm256_storeu_pd(r + 4, _mm256_permute2f128_pd(D[0], l01, 0x31));
+        _mm256_storeu_pd(r + 8, _mm256_permute2f128_pd(D[1], l23, 0x20));
+        _mm256_storeu_pd(r + 12, _mm256_permute2f128_pd(D[1], l23, 0x31));
+        int m = _mm256_movemask_pd(_mm256_cmp_pd(l, LT, _CMP_LT_OQ)); /* bits: edges 0, 2, 1, 3 */
+        if (__builtin_expect(m, 0) && shortlist) {
+            static const int lane_bit[4] = {1, 4, 2, 8};
             for (int i = 0; i < 4; i++)
-                if (m & (1 << i)) shortlist[ns++] = e + i;
+                if (m & lane_bit[i]) shortlist[ns++] = e + i;
+        }
+    }
+    if (__builtin_expect(_mm256_movemask_pd(out), 0)) { /* far outside the box: again, exactly */
+        ns = ns0;
+        for (int f = 0; f < e; f++) {
+            ev_ape_edge_vector1(t, p, w, f);
+            if (shortlist && ev_ape_edge_len(w, f) < lth) shortlist[ns++] = f;
+        }
     }
     *nshort = ns;
     return e;
