@@ -105,6 +105,20 @@ int main(void)
         CHECK(dg < 1e-9, "translation %zu changes the gradient by %g", k, dg);
         CHECK(ev_tissue_validate(u) == EV_OK, "translated tissue invalid: %s", ev_error_message());
     }
+    /* --- positions far outside the box (unwrapped by whole boxes): the
+     * minimum image's general branch (and the SIMD edge pass's redo) --- */
+    memcpy(u->pos, t->pos, 2 * t->nv * sizeof *u->pos);
+    for (int v = 0; v < t->nv; v += 7) {
+        u->pos[2 * v] += (double)(v % 5 - 2) * 3.0 * t->box[0];
+        u->pos[2 * v + 1] -= (double)(v % 3 + 1) * 2.0 * t->box[1];
+    }
+    double E2 = ev_ape_energy(u, u->pos, &par, ten, w, g1);
+    CHECK(fabs(E2 - E0) <= 1e-10 * fabs(E0), "unwrapped positions change E: %.15g vs %.15g", E2, E0);
+    double dg2 = 0;
+    for (int i = 0; i < 2 * t->nv; i++) dg2 = fmax(dg2, fabs(g1[i] - g0[i]));
+    CHECK(dg2 < 1e-9, "unwrapped positions change the gradient by %g", dg2);
+    int nshort = ev_ape_edge_vectors(u, u->pos, w, 1.0, NULL);
+    CHECK(nshort == 0, "no short list requested, %d returned", nshort);
     ev_tissue_free(u);
     free(g0);
     free(g1);
