@@ -400,8 +400,7 @@ AVX2 static int cells_avx2(const ev_tissue *t, ev_ape_work *w)
     return c;
 }
 
-/* As contrib_sse2, four edges per iteration in lane order (0, 2, 1, 3), the
- * order in which unpacking (x0, y0, x1, y1), (x2, y2, x3, y3) leaves them. */
+/* As contrib_sse2, four edges per iteration (lane i: edge e + i). */
 AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const double *tension, ev_ape_work *w)
 {
     const int *ec = t->edge_c;
@@ -412,31 +411,35 @@ AVX2 static int contrib_avx2(const ev_tissue *t, const grad_const *k, const doub
     int e = 0;
     for (; e + 3 < t->ne; e += 4) {
         const int *c = ec + 2 * e; /* cl0 cr0 cl1 cr1 cl2 cr2 cl3 cr3 */
-        /* (area, perim) pairs of the left / right cells of edges 0, 1 and 2, 3;
-         * unpacking leaves the lanes in the order (0, 2, 1, 3) */
-        __m256d l01 = pair2(ap, 2 * (ptrdiff_t)c[0], 2 * (ptrdiff_t)c[2]), l23 = pair2(ap, 2 * (ptrdiff_t)c[4], 2 * (ptrdiff_t)c[6]);
-        __m256d r01 = pair2(ap, 2 * (ptrdiff_t)c[1], 2 * (ptrdiff_t)c[3]), r23 = pair2(ap, 2 * (ptrdiff_t)c[5], 2 * (ptrdiff_t)c[7]);
-        __m256d al = _mm256_unpacklo_pd(l01, l23), pl = _mm256_unpackhi_pd(l01, l23);
-        __m256d ar = _mm256_unpacklo_pd(r01, r23), pr = _mm256_unpackhi_pd(r01, r23);
+        /* (area, perim) of the left / right cells of edges (0, 2) and (1, 3):
+         * unpacking gives the lanes in edge order */
+#define AP(j) (2 * (ptrdiff_t)c[j])
+        __m256d l02 = pair2(ap, AP(0), AP(4)), l13 = pair2(ap, AP(2), AP(6));
+        __m256d r02 = pair2(ap, AP(1), AP(5)), r13 = pair2(ap, AP(3), AP(7));
+#undef AP
+        __m256d al = _mm256_unpacklo_pd(l02, l13), pl = _mm256_unpackhi_pd(l02, l13);
+        __m256d ar = _mm256_unpacklo_pd(r02, r13), pr = _mm256_unpackhi_pd(r02, r13);
         __m256d T = _mm256_mul_pd(two, _mm256_sub_pd(_mm256_add_pd(pl, pr), P02));
-        if (tension) T = _mm256_add_pd(T, _mm256_permute4x64_pd(_mm256_loadu_pd(tension + e), 0xd8));
+        if (tension) T = _mm256_add_pd(T, _mm256_loadu_pd(tension + e));
         __m256d ca = _mm256_mul_pd(kAh, _mm256_sub_pd(al, ar));
-        /* (x, y) and (l, l) of edges 0, 1 and 2, 3 from their side entries */
+        /* side entries (x, y, l, l) of the four edges, transposed */
         const double *r = w->es + 4 * (size_t)e;
-        __m256d d01 = pair2(r, 0, 4), d23 = pair2(r, 8, 12), n01 = pair2(r, 2, 6), n23 = pair2(r, 10, 14);
-        __m256d dx = _mm256_unpacklo_pd(d01, d23), dy = _mm256_unpackhi_pd(d01, d23);
-        __m256d l = _mm256_unpacklo_pd(n01, n23);
+        __m256d R0 = _mm256_loadu_pd(r), R1 = _mm256_loadu_pd(r + 4), R2 = _mm256_loadu_pd(r + 8), R3 = _mm256_loadu_pd(r + 12);
+        __m256d d02 = _mm256_permute2f128_pd(R0, R2, 0x20), d13 = _mm256_permute2f128_pd(R1, R3, 0x20); /* (x, y) of 0, 2 / 1, 3 */
+        __m256d n02 = _mm256_permute2f128_pd(R0, R2, 0x31), n13 = _mm256_permute2f128_pd(R1, R3, 0x31); /* (l, l) */
+        __m256d dx = _mm256_unpacklo_pd(d02, d13), dy = _mm256_unpackhi_pd(d02, d13);
+        __m256d l = _mm256_unpacklo_pd(n02, n13);
         __m256d s = _mm256_and_pd(_mm256_div_pd(T, l), _mm256_cmp_pd(l, zero, _CMP_GT_OQ));
         __m256d ux = _mm256_mul_pd(s, dx), uy = _mm256_mul_pd(s, dy);
         __m256d rx = _mm256_mul_pd(ca, dy), ry = _mm256_mul_pd(_mm256_xor_pd(ca, sign), dx);
         __m256d tx = _mm256_sub_pd(rx, ux), ty = _mm256_sub_pd(ry, uy), hx = _mm256_add_pd(rx, ux), hy = _mm256_add_pd(ry, uy);
-        __m256d t01 = _mm256_unpacklo_pd(tx, ty), h01 = _mm256_unpacklo_pd(hx, hy); /* edges 0, 1 */
-        __m256d t23 = _mm256_unpackhi_pd(tx, ty), h23 = _mm256_unpackhi_pd(hx, hy); /* edges 2, 3 */
+        __m256d t02 = _mm256_unpacklo_pd(tx, ty), h02 = _mm256_unpacklo_pd(hx, hy); /* edges 0, 2 */
+        __m256d t13 = _mm256_unpackhi_pd(tx, ty), h13 = _mm256_unpackhi_pd(hx, hy); /* edges 1, 3 */
         double *o = g + 4 * (size_t)e;
-        _mm256_storeu_pd(o, _mm256_permute2f128_pd(t01, h01, 0x20));
-        _mm256_storeu_pd(o + 4, _mm256_permute2f128_pd(t01, h01, 0x31));
-        _mm256_storeu_pd(o + 8, _mm256_permute2f128_pd(t23, h23, 0x20));
-        _mm256_storeu_pd(o + 12, _mm256_permute2f128_pd(t23, h23, 0x31));
+        _mm256_storeu_pd(o, _mm256_permute2f128_pd(t02, h02, 0x20));
+        _mm256_storeu_pd(o + 4, _mm256_permute2f128_pd(t13, h13, 0x20));
+        _mm256_storeu_pd(o + 8, _mm256_permute2f128_pd(t02, h02, 0x31));
+        _mm256_storeu_pd(o + 12, _mm256_permute2f128_pd(t13, h13, 0x31));
     }
     return e;
 }
