@@ -8,7 +8,7 @@
  * variables exist to test that every kernel path gives the same bits. */
 int ev_cpu_avx2(void);
 /* 1 when ev_cpu_avx2() is, the processor executes AVX-512 F and DQ (the
- * generator's tension update and gradient contributions use it) and
+ * generator's tension update uses it) and
  * EPIVAE_NO_AVX512 is unset, empty or "0" (checked once). */
 int ev_cpu_avx512(void);
 
