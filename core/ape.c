@@ -467,7 +467,6 @@ AVX2 static int descend_avx2_deg3(const ev_tissue *t, ev_ape_work *w, double *re
 }
 #undef AVX2
 
-
 #endif /* APE_X86 */
 
 /* ---- passes ---- */
