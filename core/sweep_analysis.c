@@ -8,6 +8,7 @@
 #include "ev_tissue_stats.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -57,7 +58,8 @@ static int read_vec(hid_t f, const char *name, int n, int required, double **v)
     return EV_OK;
 }
 
-static int read_flags(hid_t f, const char *name, int n, int required, int **v)
+/* An integer dataset [n]: flags (each 0 or 1) when maxval is 1, counts (0 .. maxval) otherwise. */
+static int read_flags(hid_t f, const char *name, int n, int required, int maxval, int **v)
 {
     *v = NULL;
     if (!ev_h5_exists(f, name)) return required ? ev_error_set(EV_EFORMAT, "missing dataset %s (required)", name) : EV_OK;
@@ -76,11 +78,13 @@ static int read_flags(hid_t f, const char *name, int n, int required, int **v)
         return ev_error_set(EV_ENOMEM, "out of memory");
     }
     for (int i = 0; i < n; i++) {
-        if (raw[i] != 0 && raw[i] != 1) {
+        if (raw[i] < 0 || raw[i] > maxval) {
+            long long bad = (long long)raw[i];
             free(raw);
             free(*v);
             *v = NULL;
-            return ev_error_set(EV_EFORMAT, "dataset %s row %d is %lld, expected 0 or 1", name, i, (long long)raw[i]);
+            if (maxval == 1) return ev_error_set(EV_EFORMAT, "dataset %s row %d is %lld, expected 0 or 1", name, i, bad);
+            return ev_error_set(EV_EFORMAT, "dataset %s row %d is %lld, expected a count from 0 to %d", name, i, bad, maxval);
         }
         (*v)[i] = (int)raw[i];
     }
@@ -143,13 +147,13 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
     d->nc = -1;
     if ((st = read_vec(f, "/sweep/xi", n, 1, &d->xi)) || (st = read_vec(f, "/sweep/p0", n, 1, &d->p0)) ||
         (st = read_vec(f, "/sweep/energy", n, 1, &d->energy)) || (st = read_vec(f, "/sweep/mean_p", n, 1, &d->mean_p)) ||
-        (st = read_flags(f, "/sweep/converged", n, 1, &d->converged)) ||
+        (st = read_flags(f, "/sweep/converged", n, 1, 1, &d->converged)) ||
         (st = read_matrix(f, "/sweep/cell_p", n, &d->nc, 1, &d->cell_p)) ||
         (st = read_matrix(f, "/sweep/cell_area", n, &d->nc, 0, &d->cell_area)) ||
         (st = read_vec(f, "/sweep/height", n, 0, &d->height)) ||
         (st = read_vec(f, "/sweep/max_force", n, 0, &d->max_force)) || (st = read_vec(f, "/sweep/w", n, 0, &d->w)) ||
-        (st = read_flags(f, "/sweep/refined", n, 0, &d->refined)) ||
-        (st = read_flags(f, "/sweep/collapsed_sides", n, 0, &d->collapsed_sides)))
+        (st = read_flags(f, "/sweep/refined", n, 0, 1, &d->refined)) ||
+        (st = read_flags(f, "/sweep/collapsed_sides", n, 0, INT32_MAX, &d->collapsed_sides)))
         goto fail;
     for (int i = 0; i < n; i++) {
         if (!isfinite(d->control[i]) || !isfinite(d->p0[i])) {

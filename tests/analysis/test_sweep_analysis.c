@@ -66,6 +66,32 @@ int main(void)
             for (int k = 0; k < NC; k++) d->cell_p[(size_t)(N - 1) * NC + k] = q6 + 0.01;
         /* collapsed sides (0.4.0): counted in converged rows only; files without the dataset give none */
         CHECK(d && d->collapsed_sides == NULL, "a file without /sweep/collapsed_sides has none");
+        { /* a file's /sweep/collapsed_sides is a count per state (2 sides in one state: read, not refused) */
+            char cpath[600];
+            snprintf(cpath, sizeof cpath, "%s/hex_p0_collapsed.h5", dir);
+            CHECK(fx_write_sweep(cpath, &s) == EV_OK, "write: %s", ev_error_message());
+            int32_t cs[N];
+            for (int i = 0; i < N; i++) cs[i] = i == 3 ? 2 : (i == 5 ? 1 : 0);
+            hid_t fh = H5Fopen(cpath, H5F_ACC_RDWR, H5P_DEFAULT);
+            hsize_t cn[1] = {N};
+            CHECK(fh >= 0 && ev_h5_write_int32(fh, "sweep/collapsed_sides", 1, cn, cs) == EV_OK, "add collapsed_sides");
+            if (fh >= 0) H5Fclose(fh);
+            ev_sweep_analysis_data *dc = load(cpath);
+            CHECK(dc && dc->collapsed_sides && dc->collapsed_sides[3] == 2 && dc->collapsed_sides[5] == 1,
+                  "collapsed_sides counts read back: %s", dc ? "wrong values" : ev_error_message());
+            ev_sweep_analysis_data_free(dc);
+            cs[4] = -1;
+            fh = H5Fopen(cpath, H5F_ACC_RDWR, H5P_DEFAULT);
+            if (fh >= 0) {
+                H5Ldelete(fh, "sweep/collapsed_sides", H5P_DEFAULT);
+                CHECK(ev_h5_write_int32(fh, "sweep/collapsed_sides", 1, cn, cs) == EV_OK, "rewrite collapsed_sides");
+                H5Fclose(fh);
+            }
+            dc = load(cpath);
+            CHECK(dc == NULL && strstr(ev_error_message(), "expected a count"), "a negative count is refused: %s",
+                  ev_error_message());
+            ev_sweep_analysis_data_free(dc);
+        }
         if (d && (d->collapsed_sides = calloc(N, sizeof *d->collapsed_sides))) {
             d->collapsed_sides[2] = 1;
             d->collapsed_sides[N - 1] = 2;
