@@ -315,7 +315,8 @@ AVX2 static inline __m256d pair2(const double *p, ptrdiff_t i, ptrdiff_t j)
 /* As edges_sse2, four edges per iteration: lanes (x0, y0, x1, y1), (x2, y2,
  * x3, y3). Components still outside [-L/2, L/2] after the first correction
  * (only for positions far outside the box) are only noted in the loop; if
- * there were any, the whole pass is redone by the scalar code (same bits). */
+ * there were any, 0 is returned (nothing counted done) and the caller's
+ * scalar loop does the whole pass again (same bits). */
 AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, double lth, int *shortlist, int *nshort)
 {
     const ptrdiff_t *ev = w->pv;
@@ -353,12 +354,9 @@ AVX2 static int edges_avx2(const ev_tissue *t, const double *p, ev_ape_work *w, 
                 if (m & lane_bit[i]) shortlist[ns++] = e + i;
         }
     }
-    if (__builtin_expect(_mm256_movemask_pd(out), 0)) { /* far outside the box: again, exactly */
-        ns = ns0;
-        for (int f = 0; f < e; f++) {
-            ev_ape_edge_vector1(t, p, w, f);
-            if (shortlist && ev_ape_edge_len(w, f) < lth) shortlist[ns++] = f;
-        }
+    if (__builtin_expect(_mm256_movemask_pd(out), 0)) { /* far outside the box: all again, by the scalar loop */
+        *nshort = ns0;
+        return 0;
     }
     *nshort = ns;
     return e;
