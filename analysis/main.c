@@ -36,7 +36,7 @@ static void usage(void)
            "FILE '-' reads one file from standard input.\n\n"
            "Tissue: cell count, d = 1 - f6, P(n), <n>, area/perimeter/shape-index p = P/sqrt(A)\n"
            "  histograms, Lewis's law, Aboav-Weaire m(n), hexatic |psi6|, structure factor S(k).\n"
-           "Sweep: per-step compatibility (|<p>-p0| < threshold) and max_k |p_k-p0|, q_min, q*\n"
+           "Sweep: per-step compatibility (max_k |p_k-p0| <= threshold), q_min, q*\n"
            "  (bracket, extrapolation, threshold sensitivity), xi-sweep window [xi-, xi+] beside\n"
            "  Eq. 7 from q* and q6, xi* = q*/4, S0* = 3 2^(-1/3) q*^(2/3), boundary S0(xi),\n"
            "  energy per cell beside F(xi) and W_floppy, cell-area and p distributions at a step.\n"
@@ -49,7 +49,7 @@ static void usage(void)
            "  --tsv DIR         write every table as tab-separated text into DIR (created)\n"
            "  --json            summary as JSON instead of key: value lines\n"
            "  --table           print only the cross-file table (TSV, one row a file)\n"
-           "  --threshold X     compatibility threshold on |<p>-p0| and |p_k-p0| (default %g)\n"
+           "  --threshold X     compatibility threshold on max_k |p_k-p0| (default %g)\n"
            "  --bins N          histogram bins (default 50)\n"
            "  --step I          sweep row for the cell-area/p distributions (default: last row)\n"
            "  --xi X            ... or the row whose xi is nearest X\n"
@@ -226,7 +226,9 @@ static void warn(const options *o, const char *file, const char *msg)
 static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, const options *o, const char *name)
 {
     ev_sweep_analysis_result *r = NULL;
-    int st = ev_sweep_analysis_run(d, o->threshold, isnan(o->q_star) ? NAN : o->q_star, (int)o->step, o->xi_pick,
+    int st = ev_sweep_analysis_check(d, o->threshold);
+    if (st) return st;
+    st = ev_sweep_analysis_run(d, o->threshold, isnan(o->q_star) ? NAN : o->q_star, (int)o->step, o->xi_pick,
                                    (size_t)o->bins, &r);
     if (st) return st;
     ev_atable_str(s, "model", d->model);
@@ -244,6 +246,8 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
     ev_atable_int(s, "n_all_match", r->n_all_match);
     ev_atable_int(s, "n_refined", r->n_refined);
     ev_atable_int(s, "n_collapsed", r->n_collapsed);
+    ev_atable_int(s, "n_critical", r->n_critical);
+    ev_atable_int(s, "n_capped", r->n_capped);
     ev_atable_num(s, "q_min", r->q_min);
     ev_atable_num(s, "q_min_control", r->q_min_control);
     ev_atable_num(s, "q_min_p0", r->q_min_p0);
@@ -290,7 +294,8 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
     ev_atable_num(s, "step_p_max", r->step_p_max);
     if (r->n_unconverged) {
         char m[256];
-        snprintf(m, sizeof m, "%d step(s) did not converge and were not classified", r->n_unconverged);
+        snprintf(m, sizeof m, "%d step(s) did not converge and were not classified (%d critical, %d capped)",
+                 r->n_unconverged, r->n_critical, r->n_capped);
         warn(o, name, m);
     }
     if (isnan(r->q_star)) warn(o, name, "no q*: the highest p0 of the sweep has cells off p0");
@@ -299,7 +304,7 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
 
     /* steps table */
     int n = d->n;
-    enum { NCOL = 17 };
+    enum { NCOL = 18 };
     double *buf = malloc(NCOL * ((size_t)n + 1) * sizeof *buf);
     if (!buf) {
         st = ev_error_set(EV_ENOMEM, "out of memory");
@@ -325,10 +330,11 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
         c[14][i] = r->W_floppy[i];
         c[15][i] = d->max_force ? d->max_force[i] : NAN;
         c[16][i] = d->collapsed_sides ? d->collapsed_sides[i] : 0;
+        c[17][i] = d->status[i];
     }
     const char *names[] = {"row", "control", "xi", "p0", "mean_p", "dev_mean", "dev_max", "converged",
                            "compatible", "all_match", "refined", "energy", "energy_cell", "F", "W_floppy",
-                           "max_force", "collapsed_sides"};
+                           "max_force", "collapsed_sides", "status"};
     st = ev_atable_table(s, "steps", NCOL, names, (size_t)n, (const double *const *)c);
     free(buf);
     if (st) goto done;

@@ -65,4 +65,21 @@ void ev_newton_reset(ev_newton *w);
 int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, void *params, double max_move,
                       double *x, double *f, double *g, long *nevals);
 
+/* The lowest curvature of the Hessian at x [n] (hess as for iterate) in the
+ * subspace orthogonal to the two rigid translations of the vertex
+ * coordinates (every x, every y coordinate of the 2*npair vertex unknowns
+ * moved together; zero modes of a periodic tissue). H + mu I is factored
+ * for mu = floor, 10 floor, 100 floor, ... (floor = EV_NEWTON_MU_FLOOR
+ * max|diag H|) until it is positive definite, so *lower = -mu is a lower
+ * bound of every eigenvalue; then `iters` steps of inverse iteration with
+ * that factor from a fixed start vector, and *upper = the Rayleigh quotient
+ * v.Hv / v.v of the last iterate, an upper bound of the lowest eigenvalue in
+ * that subspace (upper = +INFINITY for iters = 0). *scale = max|diag H|.
+ * With iters = 0 it is the check "is H + floor I positive definite", i.e. is
+ * x a minimum rather than a saddle (one factorization). Overwrites the kept
+ * factor (the next iterate evaluates a fresh Hessian). EV_OK, EV_ENOCONV when
+ * no mu up to 1e3 max|diag H| factors, or the status of hess. */
+int ev_newton_lowest_mode(ev_newton *w, ev_newton_hess hess, void *params, const double *x, int iters,
+                          double *upper, double *lower, double *scale);
+
 #endif

@@ -44,7 +44,7 @@ typedef struct ev_relax_params {
     ev_minimize_opts mopts;
     double ftol;         /* convergence: max force <= ftol */
     long max_steps;      /* iteration cap per state */
-    double threshold;    /* compatible when |<p> - p0| <= threshold */
+    double threshold;    /* compatible when every cell matches p0: max_k |p_k - p0| <= threshold */
     double perturb;      /* random displacement amplitude (0 = none), see ev_relax_perturb */
     unsigned long seed;  /* its mt19937 seed */
     int perturb_once;    /* 1: perturb the first state only; 0: before every relaxation of a sweep */
@@ -53,7 +53,12 @@ typedef struct ev_relax_params {
                           * previous state rescaled affinely. See ev_relax_sweep. */
     int cusps;           /* 1: a side that collapses is resolved as a vertex of degree 4 (ev_relax_minimize);
                           * 0: such a state is reported not converged */
+    long critical_budget;/* newton: iterations after which a state not converged is tested for criticality
+                          * (see "States at the transition" below); 0 = never */
 } ev_relax_params;
+
+/* Default critical budget of the newton minimizer (iterations). */
+#define EV_RELAX_CRITICAL_BUDGET 200
 
 enum ev_relax_predictor { EV_PREDICT_NONE = 0, EV_PREDICT_SECANT = 1 };
 
@@ -130,6 +135,38 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
 #define EV_RELAX_CUSP_REOPEN 1e-4
 int ev_relax_collapsed_sides(const ev_relax *r);
 
+/* States at the transition (params critical_budget > 0, newton). A state at
+ * the rigidity transition is critical: the lowest curvature of the energy
+ * goes to zero (or below: sides shrinking in a cascade make the Hessian
+ * indefinite), and no fixed-topology minimizer converges it in any useful
+ * number of iterations. ev_relax_sweep gives every state at most
+ * critical_budget iterations first. A state not converged then is a
+ * critical candidate when its Hessian is soft: the upper bound u of its
+ * lowest eigenvalue (translations excluded; EV_RELAX_SOFT_ITERS steps of
+ * inverse iteration, ev_newton_lowest_mode) is at most EV_RELAX_SOFT times
+ * max|diag H| (u <= 0 included); a stiff state is relaxed on to max_steps.
+ * After the sweep (and its refinement) a candidate is reported critical
+ * (status EV_STATUS_CRITICAL, its u / max|diag H| in the row's
+ * lowest_curvature) only when it sits at a crossing: the nearest states on
+ * either side of it in sweep order that are not candidates differ in
+ * compatibility (ev_relax_compatible; a first or last state is never at a
+ * crossing). Every other candidate is restored and relaxed
+ * on to max_steps, and is then converged or capped. So a critical state has
+ * three pieces of evidence, each of which can fail: not converged within the
+ * budget, a soft or negative lowest curvature, a change of compatibility
+ * next to it. */
+#define EV_RELAX_SOFT 1e-6
+#define EV_RELAX_SOFT_ITERS 30
+
+/* The outcome codes of a state: enum ev_sweep_status (ev_sweep_io.h). */
+
+/* Newton, after a converged state: 1 when its Hessian + the damping floor is
+ * not positive definite (a stationary point that is not a minimum, e.g. a
+ * perfect lattice relaxed without a perturbation where it is unstable), 0
+ * when it is a minimum, -1 when not checked (other methods, collapsed sides).
+ * One factorization. */
+int ev_relax_saddle_check(ev_relax *r);
+
 /* Fill row from the current state (the outcome fields are left alone). */
 int ev_relax_observe(ev_relax *r, int control, double value, ev_sweep_row *row);
 
@@ -142,11 +179,16 @@ const ev_tissue *ev_relax_tissue(const ev_relax *r);
 /* Energy of the current state: W (3D) or w (projected). */
 double ev_relax_energy(ev_relax *r);
 
-/* 1 if |mean_p - p0| <= threshold. */
-int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row);
+/* 1 if every one of the nc cells matches p0: ev_sweep_row_max_dev(row, nc)
+ * <= threshold (the paper's compatibility; the analyzer's q* uses the same
+ * test). */
+int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row, int nc);
 
 /* Called after every relaxed state: row just stored, stalled flag, and how
- * many states are done (refinement states count beyond total). */
+ * many states are done (refinement states count beyond total). A critical
+ * candidate is reported with status EV_STATUS_CRITICAL when relaxed; its
+ * final status is in the sweep rows when ev_relax_sweep returns (candidates
+ * away from a crossing are relaxed on and reported again, done > total). */
 typedef void (*ev_relax_report)(void *ctx, const ev_sweep_row *row, int stalled, int done, int total);
 
 /* Quasistatic sweep over values[n] (each state starts from the previous

@@ -7,17 +7,24 @@
  *   required: control, xi, p0, energy (total W), mean_p [n]; converged [n]
  *             (integer 0/1); cell_p [n,nc]
  *   optional: cell_area [n,nc], box [n,2], height, max_force, w [n],
- *             refined [n] (0/1), iterations [n]
+ *             refined [n] (0/1), iterations [n], status [n] (0..3, see
+ *             below; files before 0.5.0: derived from converged and
+ *             collapsed_sides)
  *   not read: cell_volume, position, position_basal (large, not needed)
- * Root attributes, all optional: model, control (strings), S0, gamma, kV
- * (numbers), free_box (0/1). /input (a tissue, ev_tissue_read) is optional;
+ * Root attributes, all optional: model, control, compatibility (strings),
+ * S0, gamma, kV, threshold, refine (numbers), free_box (0/1). /input (a tissue, ev_tissue_read) is optional;
  * when present its cell count must equal nc of cell_p.
  *
- * Classification of a converged step i (unconverged steps, converged == 0,
- * are never classified; they are counted and reported):
+ * Classification of a converged step i (status 0 or 1; critical steps,
+ * status 2, and capped ones, status 3, are never classified: they are
+ * counted, and a critical step only lies inside the bracket of a crossing,
+ * never at q_min, q* or a window edge):
  *   dev_mean[i] = |<p> - p0|, dev_max[i] = max_k |p_k - p0|;
- *   compatible  <=> dev_mean < threshold        (Fig. 2 caption)
- *   all_match   <=> dev_max  < threshold        (the q* criterion, Fig. S2c)
+ *   compatible = all_match <=> dev_max <= threshold (every cell matches p0:
+ *   the paper's criterion and the relaxer's, ev_relax_compatible).
+ * A file written with another compatibility criterion (its attribute
+ * compatibility) is refused, and so is a threshold other than the one its
+ * --refine bisection used (ev_sweep_analysis_check).
  * Default threshold EV_SWEEP_ANALYSIS_THRESHOLD. All rows (refined rows too)
  * take part, ordered by p0 (q*) or by xi (window), whatever the file order. */
 #ifndef EV_SWEEP_ANALYSIS_H
@@ -41,6 +48,9 @@ typedef struct ev_sweep_analysis_data {
     double *box;              /* [n][2] or NULL */
     double *height, *max_force, *w; /* [n] or NULL */
     int *refined;             /* [n] or NULL */
+    int *status;              /* [n] 0 converged, 1 with collapsed sides, 2 critical, 3 capped */
+    double threshold, refine; /* the relaxer's (attributes; NAN when absent) */
+    char compatibility[64];   /* the relaxer's criterion (attribute) or "" */
     int *collapsed_sides;     /* [n] or NULL (files before 0.4.0) */
     int64_t *iterations;      /* [n] or NULL */
     char model[32];           /* "vae", "projected" or "" */
@@ -59,6 +69,7 @@ typedef struct ev_sweep_analysis_result {
     double threshold;
     int n, n_unconverged, n_compatible, n_all_match, n_refined;
     int n_collapsed;          /* converged states with sides at zero length (resolved cusps) */
+    int n_critical, n_capped; /* not converged: critical (at a crossing), capped (a defect) */
     double *dev_mean, *dev_max; /* [n] */
     int *cls;                   /* [n] 1 compatible, 0 incompatible, -1 unconverged */
     int *all_match;             /* [n] 1/0, -1 unconverged */
@@ -107,6 +118,12 @@ typedef struct ev_sweep_analysis_result {
     double step_p_mean, step_p_sd, step_p_min, step_p_max;
     gsl_histogram *h_area, *h_p; /* h_area NULL without cell_area */
 } ev_sweep_analysis_result;
+
+/* EV_OK when d may be analysed at threshold: EV_EFORMAT when the file used
+ * another compatibility criterion than max_k |p_k - p0| <= threshold, or
+ * was refined (attribute refine > 0) with another threshold (files that
+ * name their criterion, 0.5.0 on; older files are read as they are). */
+int ev_sweep_analysis_check(const ev_sweep_analysis_data *d, double threshold);
 
 /* Analyse d. threshold > 0; q_ref > 0 for the theory (NAN: use the measured
  * q*); step = row index (>= 0), or -1 with xi_pick finite for the row whose

@@ -25,6 +25,15 @@
 #define EV_SWEEP_SCHEMA "epivae-sweep"
 #define EV_SWEEP_SCHEMA_VERSION 1
 
+/* The outcome of a state (the sweep file's /sweep/status). */
+enum ev_sweep_status {
+    EV_STATUS_CONVERGED = 0,  /* max force <= ftol */
+    EV_STATUS_COLLAPSED = 1,  /* converged with sides of zero length (subgradient test, ev_relax.h) */
+    EV_STATUS_CRITICAL = 2,   /* at a crossing, soft, not converged within the critical budget */
+    EV_STATUS_CAPPED = 3      /* not converged: at max_steps, stalled, or a collapse not resolved */
+};
+#define EV_SWEEP_STATUS_CODES "0 converged, 1 converged with collapsed sides, 2 critical, 3 capped"
+
 typedef struct ev_sweep_row {
     double control;     /* the swept value */
     double xi;          /* nominal aspect ratio (box area/N)^(3/2) (projected: the xi that set p0; NAN for p0 sweeps) */
@@ -41,6 +50,10 @@ typedef struct ev_sweep_row {
     double start_control; /* control value of the relaxed state this one started from (NAN: the input tissue) */
     long iterations;    /* minimizer iterations of this step */
     int collapsed_sides;/* sides of zero length in the state (resolved cusps, ev_relax.h); 0 otherwise */
+    int status;         /* enum ev_sweep_status: 0 converged, 1 with collapsed sides, 2 critical, 3 capped */
+    double lowest_curvature; /* critical candidates: upper bound of the lowest Hessian eigenvalue / max|diag H|
+                              * (translations excluded); NAN where not evaluated */
+    int saddle;         /* newton, converged: 1 a stationary point that is not a minimum, 0 a minimum; -1 not checked */
     double *cell_p;     /* [nc] P_k / sqrt(box area/N) (apical) */
     double *cell_area;  /* [nc] apical in-plane area A_k */
     double *cell_volume;/* [nc] V_k (projected: NAN, V = 1 by construction) */
@@ -66,6 +79,11 @@ void ev_sweep_free(ev_sweep *s); /* NULL is a no-op */
 /* Append a row with its arrays allocated (zeroed); NULL on failure. The
  * pointer is valid until the next append. */
 ev_sweep_row *ev_sweep_append(ev_sweep *s);
+
+/* max_k |cell_p[k] - p0| over the nc cells of row (NAN if any is NAN): the
+ * compatibility measure of the relaxer and the analyzer (a state is
+ * compatible when it is <= the threshold). */
+double ev_sweep_row_max_dev(const ev_sweep_row *row, int nc);
 
 /* Stable sort of the rows by direction * control (direction +1 or -1), so
  * that bisection rows fall between their neighbours in sweep order. */

@@ -361,3 +361,73 @@ int ev_newton_iterate(ev_newton *w, ev_minimize_fdf fdf, ev_newton_hess hess, vo
     return EV_ENOCONV;
 }
 
+
+/* Remove the two translation components from v [n] (vertex x's and y's). */
+static void project_translations(const ev_newton *w, double *v)
+{
+    const size_t nvert = w->m / 2;
+    for (int k = 0; k < 2; k++) {
+        double s = 0.0;
+        for (size_t i = 0; i < nvert; i++) s += v[2 * i + k];
+        s /= (double)nvert;
+        for (size_t i = 0; i < nvert; i++) v[2 * i + k] -= s;
+    }
+}
+
+int ev_newton_lowest_mode(ev_newton *w, ev_newton_hess hess, void *params, const double *x, int iters,
+                          double *upper, double *lower, double *scale)
+{
+    const size_t n = w->n, m = w->m, k = w->k;
+    *upper = INFINITY;
+    *lower = -INFINITY;
+    *scale = NAN;
+    w->have_factor = 0;
+    w->zcur = 0;
+    w->refresh = 1;
+    int st = hess(x, w->K, w->B, w->D, params);
+    if (st) return st;
+    double dmax = 0.0;
+    for (size_t i = 0; i < m; i++) dmax = fmax(dmax, fabs(ev_sparse_get(w->K, (int)i, (int)i)));
+    for (size_t a = 0; a < k; a++) dmax = fmax(dmax, fabs(w->D[a * k + a]));
+    if (!(dmax > 0)) dmax = 1.0;
+    *scale = dmax;
+    double *v = w->v, mu = EV_NEWTON_MU_FLOOR * dmax;
+    for (size_t i = 0; i < n; i++) w->hv[i] = 0.0;
+    int pd = 0;
+    for (; mu <= 1e3 * dmax; mu *= 10.0) {
+        w->zcur = 0;
+        if (!ev_sparse_factor(w->K, mu) && !bordered_solve(w, mu, w->hv)) {
+            pd = 1;
+            break;
+        }
+    }
+    w->zcur = 0;
+    if (!pd) {
+        ev_error_clear();
+        return EV_ENOCONV;
+    }
+    *lower = -mu;
+    if (iters <= 0) return EV_OK;
+    w->zcur = 0;
+    for (size_t i = 0; i < n; i++) v[i] = sin(0.7 * (double)i + 0.3) + 0.5 * cos(1.9 * (double)i);
+    for (int it = 0; it < iters; it++) {
+        project_translations(w, v);
+        double nv = 0.0;
+        for (size_t i = 0; i < n; i++) nv += v[i] * v[i];
+        nv = sqrt(nv);
+        if (!(nv > 0) || !isfinite(nv)) return EV_ENOCONV;
+        for (size_t i = 0; i < n; i++) w->hv[i] = -v[i] / nv; /* p = (H + mu I)^-1 v / |v| */
+        if (bordered_solve(w, mu, w->hv)) return EV_ENOCONV;
+        memcpy(v, w->p, n * sizeof *v);
+    }
+    project_translations(w, v);
+    double vv = 0.0, vhv = 0.0;
+    hessian_times(w, v, w->hv);
+    for (size_t i = 0; i < n; i++) {
+        vv += v[i] * v[i];
+        vhv += v[i] * w->hv[i];
+    }
+    if (!(vv > 0)) return EV_ENOCONV;
+    *upper = vhv / vv;
+    return EV_OK;
+}

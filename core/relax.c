@@ -2,6 +2,7 @@
 #include "ev_relax.h"
 
 #include "ev_error.h"
+#include "ev_newton.h"
 #include "relax_impl.h"
 #include "ev_prism.h"
 #include "ev_projected.h"
@@ -246,8 +247,11 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
             goto fail;
         }
         r->K = ev_hessian_pattern_layers(r->t, nl);
+        r->Kp = ev_hessian_pattern_layers(r->t, nl);
         if (r->K) r->hmap = ev_hessian_map_alloc_layers(r->t, r->K, nl);
-        if (!r->K || !r->hmap ||
+        if (r->K && r->Kp && ev_sparse_nnz(r->K) == ev_sparse_nnz(r->Kp))
+            r->probe = ev_newton_alloc(r->ndof, r->npair, r->Kp);
+        if (!r->K || !r->hmap || !r->probe ||
             ev_minimize_set_hessian(r->min, p->model == EV_MODEL_PROJECTED ? hess_projected : hess_vae, r->K) ||
             ev_minimize_set_admissible(r->min, side_check))
             goto fail;
@@ -284,6 +288,8 @@ void ev_relax_free(ev_relax *r)
     if (r->rng) gsl_rng_free(r->rng);
     ev_prism_ws_free(r->ws);
     ev_sparse_free(r->K);
+    ev_sparse_free(r->Kp);
+    ev_newton_free(r->probe);
     ev_hessian_map_free(r->hmap);
     free(r->dir0);
     free(r);
@@ -436,7 +442,7 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
     ev_minimize_fdf fdf = r->p.model == EV_MODEL_PROJECTED ? fdf_projected : fdf_vae;
     r->collapse_strikes = 0;
     int st = ev_minimize_init(r->min, fdf, r, r->x, &r->p.mopts);
-    if (!st) st = ev_minimize_run(r->min, r->p.ftol, r->p.max_steps, converged);
+    if (!st) st = ev_minimize_run(r->min, r->p.ftol, r->run_cap > 0 ? r->run_cap : r->p.max_steps, converged);
     unpack(r, ev_minimize_x(r->min));
     *max_force = ev_minimize_max_force(r->min);
     *iterations = ev_minimize_iterations(r->min);
@@ -536,9 +542,9 @@ int ev_relax_restore(ev_relax *r, const ev_sweep_row *row)
     return EV_OK;
 }
 
-int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row)
+int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row, int nc)
 {
-    return fabs(row->mean_p - row->p0) <= p->threshold;
+    return ev_sweep_row_max_dev(row, nc) <= p->threshold;
 }
 
 /* Secant predictor: the state after ev_relax_set_control (the newer row b
@@ -571,6 +577,73 @@ static void predict(ev_relax *r, const ev_sweep_row *a, const ev_sweep_row *b, d
     ev_tissue_wrap(t);
 }
 
+/* The lowest curvature at the minimizer's current point (ev_newton_lowest_mode on Kp). */
+static int lowest_mode(ev_relax *r, int iters, double *up, double *lo, double *sc)
+{
+    ev_newton_hess hess = r->p.model == EV_MODEL_PROJECTED ? hess_projected : hess_vae;
+    return ev_newton_lowest_mode(r->probe, hess, r, ev_minimize_x(r->min), iters, up, lo, sc);
+}
+
+int ev_relax_saddle_check(ev_relax *r)
+{
+    if (r->p.method != EV_MIN_NEWTON || r->ncollapsed || !r->probe) return -1;
+    double up, lo, sc;
+    int st = lowest_mode(r, 0, &up, &lo, &sc);
+    if (st == EV_ENOCONV) return 1;
+    if (st) {
+        ev_error_clear();
+        return -1;
+    }
+    return lo < -EV_NEWTON_MU_FLOOR * sc * 1.5; /* the floor itself did not make it positive definite */
+}
+
+/* Relax the current state with the critical budget (ev_relax.h "States at
+ * the transition"): *status gets EV_STATUS_CRITICAL for a candidate (its
+ * curvature in *curv), else the outcome of the whole relaxation. */
+static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stalled, int *status, double *curv)
+{
+    const long budget = r->p.critical_budget;
+    const int probe = r->p.method == EV_MIN_NEWTON && budget > 0 && budget < r->p.max_steps;
+    *curv = NAN;
+    r->run_cap = probe ? budget : 0;
+    int st = ev_relax_minimize(r, conv, fmax, it, stalled);
+    r->run_cap = 0;
+    if (st) return st;
+    if (probe && !*conv && !*stalled && *it >= budget) {
+        double up, lo, sc;
+        int s2 = lowest_mode(r, EV_RELAX_SOFT_ITERS, &up, &lo, &sc);
+        if (s2 && s2 != EV_ENOCONV) return s2;
+        *curv = s2 ? -INFINITY : up / sc; /* no shift up to 1e3 max|diag| factors: strongly indefinite */
+        if (*curv <= EV_RELAX_SOFT) {
+            *status = EV_STATUS_CRITICAL;
+            return EV_OK;
+        }
+        long it2;
+        r->run_cap = r->p.max_steps - *it;
+        st = ev_relax_minimize(r, conv, fmax, &it2, stalled);
+        r->run_cap = 0;
+        *it += it2;
+        if (st) return st;
+    }
+    *status = !*conv ? EV_STATUS_CAPPED : r->ncollapsed ? EV_STATUS_COLLAPSED : EV_STATUS_CONVERGED;
+    return EV_OK;
+}
+
+/* Store the outcome of the relaxation just made in row and observe the state. */
+static int record(ev_relax *r, int control, double value, ev_sweep_row *row, int conv, double fmax, long it,
+                  int status, double curv)
+{
+    row->converged = conv;
+    row->max_force = fmax;
+    row->iterations = it;
+    row->collapsed_sides = r->ncollapsed;
+    row->status = status;
+    row->lowest_curvature = curv;
+    row->saddle = conv ? ev_relax_saddle_check(r) : -1;
+    r->cur_control = value;
+    return ev_relax_observe(r, control, value, row);
+}
+
 /* Relax at value and append the row; prev_a, prev_b (older, newer; may be
  * NULL) are the two previous relaxed states for the predictor. */
 static int step(ev_relax *r, int control, double value, int refined, ev_sweep *out, int *stalled,
@@ -584,21 +657,54 @@ static int step(ev_relax *r, int control, double value, int refined, ev_sweep *o
         predict(r, prev_a, prev_b, (value - prev_b->control) / (prev_b->control - prev_a->control));
     if (r->p.perturb > 0 && (!r->p.perturb_once || r->nrelax == 0) && (st = ev_relax_perturb(r))) return st;
     r->nrelax++;
-    int conv;
-    double fmax;
+    int conv, status;
+    double fmax, curv;
     long it;
-    st = ev_relax_minimize(r, &conv, &fmax, &it, stalled);
-    if (st) return st;
+    if ((st = relax_state(r, &conv, &fmax, &it, stalled, &status, &curv))) return st;
     ev_sweep_row *row = ev_sweep_append(out);
     if (!row) return EV_ENOMEM;
-    row->converged = conv;
-    row->max_force = fmax;
-    row->iterations = it;
     row->refined = refined;
     row->start_control = from;
-    row->collapsed_sides = r->ncollapsed;
-    r->cur_control = value;
-    return ev_relax_observe(r, control, value, row);
+    return record(r, control, value, row, conv, fmax, it, status, curv);
+}
+
+/* 1 when row i of rows [lo, hi) (sweep order) sits at a crossing: the
+ * nearest rows on either side that are not critical candidates differ in
+ * compatibility (a candidate's own classification is not used: a state not
+ * converged inside a compatible window would otherwise make a crossing of
+ * its own). */
+static int at_crossing(const ev_relax *r, const ev_sweep *out, int lo, int hi, int i)
+{
+    const int nc = r->t->nc;
+    int a = i - 1, b = i + 1;
+    while (a >= lo && out->rows[a].status == EV_STATUS_CRITICAL) a--;
+    while (b < hi && out->rows[b].status == EV_STATUS_CRITICAL) b++;
+    if (a < lo || b >= hi) return 0;
+    return ev_relax_compatible(&r->p, &out->rows[a], nc) != ev_relax_compatible(&r->p, &out->rows[b], nc);
+}
+
+/* After the sweep: critical candidates away from a crossing are relaxed on
+ * from where they stopped, to max_steps. */
+static int settle_candidates(ev_relax *r, int control, ev_sweep *out, int base, ev_relax_report report, void *ctx,
+                             int *done, int total)
+{
+    for (int i = base; i < out->n; i++) {
+        ev_sweep_row *row = &out->rows[i];
+        if (row->status != EV_STATUS_CRITICAL || at_crossing(r, out, base, out->n, i)) continue;
+        int st, conv, stalled = 0;
+        double fmax;
+        long it;
+        if ((st = ev_relax_restore(r, row)) || (st = ev_relax_set_control(r, control, row->control))) return st;
+        r->run_cap = r->p.max_steps - row->iterations;
+        st = ev_relax_minimize(r, &conv, &fmax, &it, &stalled);
+        r->run_cap = 0;
+        if (st) return st;
+        const int status = !conv ? EV_STATUS_CAPPED : r->ncollapsed ? EV_STATUS_COLLAPSED : EV_STATUS_CONVERGED;
+        if ((st = record(r, control, row->control, row, conv, fmax, row->iterations + it, status, row->lowest_curvature)))
+            return st;
+        if (report) report(ctx, row, stalled, ++*done, total);
+    }
+    return EV_OK;
 }
 
 int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double refine_tol, ev_sweep *out,
@@ -623,8 +729,8 @@ int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double
     }
     if (refine_tol > 0) {
         for (int i = base; i + 1 < base + n; i++) {
-            int c_lo = ev_relax_compatible(&r->p, &out->rows[i]);
-            if (c_lo == ev_relax_compatible(&r->p, &out->rows[i + 1])) continue;
+            int c_lo = ev_relax_compatible(&r->p, &out->rows[i], r->t->nc);
+            if (c_lo == ev_relax_compatible(&r->p, &out->rows[i + 1], r->t->nc)) continue;
             double lo = out->rows[i].control, hi = out->rows[i + 1].control;
             int lo_row = i;
             while (fabs(hi - lo) > refine_tol) {
@@ -633,7 +739,7 @@ int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double
                 if ((st = step(r, control, mid, 1, out, &stalled, NULL, NULL))) return st;
                 int k = out->n - 1;
                 if (report) report(ctx, &out->rows[k], stalled, ++done, n);
-                if (ev_relax_compatible(&r->p, &out->rows[k]) == c_lo) {
+                if (ev_relax_compatible(&r->p, &out->rows[k], r->t->nc) == c_lo) {
                     lo = mid;
                     lo_row = k;
                 } else {
@@ -643,6 +749,7 @@ int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double
         }
         ev_sweep_sort(out, dir);
     }
+    if ((st = settle_candidates(r, control, out, base, report, ctx, &done, n))) return st;
     /* leave the state at the last sweep value */
     return EV_OK;
 }

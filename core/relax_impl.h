@@ -4,6 +4,7 @@
 #define EV_RELAX_IMPL_H
 
 #include "ev_hessian.h"
+#include "ev_newton.h"
 #include "ev_prism.h"
 #include "ev_relax.h"
 
@@ -25,7 +26,10 @@ struct ev_relax {
     ev_prism_ws *ws;     /* edge workspace of the closed-form energies */
     int nrelax;          /* relaxations done (perturb_once) */
     ev_sparse *K;        /* newton: the vertex Hessian */
-    ev_hessian_map *hmap;/* newton: where each cell's block goes in K */
+    ev_hessian_map *hmap;/* newton: where each cell's block goes in K (and in Kp: the same pattern) */
+    ev_sparse *Kp;       /* newton: a second matrix of K's pattern for the curvature probes, so that they
+                          * leave the minimizer's kept factor (and so its trajectory) alone */
+    ev_newton *probe;    /* newton: the probes' solver on Kp (ev_newton_lowest_mode) */
     double *dir0;        /* [layers][ne][2] unit side directions of the input tissue (apical, then basal
                             when asymmetric): Newton's step check and the cusps' opening directions */
     int disp;            /* positions are unknowns as displacements from ref (see pack) */
@@ -35,6 +39,7 @@ struct ev_relax {
     double cur_control;  /* control value of the relaxed state held (NAN: the input tissue) */
     int depth;           /* cusps: 0 for the caller's relaxer, k for one made on k nested contractions */
     int ncollapsed;      /* sides of zero length in the last relaxed state (ev_relax_minimize) */
+    long run_cap;        /* > 0: the iteration cap of the next ev_relax_minimize instead of p.max_steps */
 };
 
 /* Box area of t. */

@@ -29,6 +29,7 @@ void ev_sweep_analysis_data_free(ev_sweep_analysis_data *d)
     free(d->w);
     free(d->refined);
     free(d->collapsed_sides);
+    free(d->status);
     free(d->iterations);
     ev_tissue_free(d->input);
     free(d);
@@ -153,8 +154,24 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
         (st = read_vec(f, "/sweep/height", n, 0, &d->height)) ||
         (st = read_vec(f, "/sweep/max_force", n, 0, &d->max_force)) || (st = read_vec(f, "/sweep/w", n, 0, &d->w)) ||
         (st = read_flags(f, "/sweep/refined", n, 0, 1, &d->refined)) ||
-        (st = read_flags(f, "/sweep/collapsed_sides", n, 0, INT32_MAX, &d->collapsed_sides)))
+        (st = read_flags(f, "/sweep/collapsed_sides", n, 0, INT32_MAX, &d->collapsed_sides)) ||
+        (st = read_flags(f, "/sweep/status", n, 0, 3, &d->status)))
         goto fail;
+    if (!d->status) { /* files before 0.5.0 */
+        d->status = malloc(((size_t)n + 1) * sizeof *d->status);
+        if (!d->status) {
+            st = ev_error_set(EV_ENOMEM, "out of memory");
+            goto fail;
+        }
+        for (int i = 0; i < n; i++)
+            d->status[i] = !d->converged[i] ? 3 : d->collapsed_sides && d->collapsed_sides[i] ? 1 : 0;
+    }
+    for (int i = 0; i < n; i++)
+        if ((d->status[i] <= 1) != (d->converged[i] == 1)) {
+            st = ev_error_set(EV_EFORMAT, "/sweep/status row %d is %d but /sweep/converged is %d", i, d->status[i],
+                              d->converged[i]);
+            goto fail;
+        }
     for (int i = 0; i < n; i++) {
         if (!isfinite(d->control[i]) || !isfinite(d->p0[i])) {
             st = ev_error_set(EV_EFORMAT, "/sweep/control or /sweep/p0 row %d is not finite", i);
@@ -183,6 +200,9 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
     d->S0 = attr_double(f, "S0");
     d->gamma = attr_double(f, "gamma");
     d->kV = attr_double(f, "kV");
+    d->threshold = attr_double(f, "threshold");
+    d->refine = attr_double(f, "refine");
+    attr_string(f, "compatibility", d->compatibility, sizeof d->compatibility);
     double fb = attr_double(f, "free_box");
     d->free_box = isnan(fb) ? -1 : fb != 0;
     if (ev_h5_exists(f, "input")) {
@@ -280,7 +300,7 @@ void ev_sweep_analysis_q_star(const ev_sweep_analysis_data *d, double thr, doubl
     for (int i = 0; i < d->n; i++) dev[i] = row_dev_max(d, i);
     int m = sorted_rows(d, d->p0, idx);
     int top = m - 1;
-    while (top >= 0 && dev[idx[top]] < thr) top--;
+    while (top >= 0 && dev[idx[top]] <= thr) top--;
     /* rows top+1 .. m-1 all match */
     if (top == m - 1) goto done; /* the highest p0 does not match: no q* */
     *row = idx[top + 1];
@@ -294,10 +314,21 @@ void ev_sweep_analysis_q_star(const ev_sweep_analysis_data *d, double thr, doubl
         }
     }
     for (int k = 0; k < top; k++)
-        if (dev[idx[k]] < thr) (*n_isolated)++;
+        if (dev[idx[k]] <= thr) (*n_isolated)++;
 done:
     free(idx);
     free(dev);
+}
+
+int ev_sweep_analysis_check(const ev_sweep_analysis_data *d, double thr)
+{
+    if (d->compatibility[0] && strcmp(d->compatibility, "max_k |p_k - p0| <= threshold") != 0)
+        return ev_error_set(EV_EFORMAT, "the sweep was classified by '%s', not by max_k |p_k - p0| <= threshold",
+                            d->compatibility);
+    if (d->compatibility[0] && d->refine > 0 && isfinite(d->threshold) && d->threshold != thr)
+        return ev_error_set(EV_EFORMAT, "its --refine brackets were made with threshold %g; analyse it with --threshold %g "
+                                        "(got %g)", d->threshold, d->threshold, thr);
+    return EV_OK;
 }
 
 int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_ref, int step, double xi_pick,
@@ -332,11 +363,12 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
         if (!d->converged[i]) {
             r->cls[i] = r->all_match[i] = -1;
             r->n_unconverged++;
+            r->n_critical += d->status[i] == 2;
+            r->n_capped += d->status[i] == 3;
             continue;
         }
         if (d->collapsed_sides && d->collapsed_sides[i]) r->n_collapsed++;
-        r->cls[i] = r->dev_mean[i] < thr;
-        r->all_match[i] = r->dev_max[i] < thr;
+        r->cls[i] = r->all_match[i] = r->dev_max[i] <= thr;
         r->n_compatible += r->cls[i];
         r->n_all_match += r->all_match[i];
         if (!r->cls[i] && (r->q_min_row < 0 || d->mean_p[i] < r->q_min)) {

@@ -43,6 +43,16 @@ void ev_sweep_free(ev_sweep *s)
     free(s);
 }
 
+double ev_sweep_row_max_dev(const ev_sweep_row *row, int nc)
+{
+    double m = 0.0;
+    for (int k = 0; k < nc; k++) {
+        double v = fabs(row->cell_p[k] - row->p0);
+        if (!(v <= m)) m = v; /* NAN propagates */
+    }
+    return m;
+}
+
 ev_sweep_row *ev_sweep_append(ev_sweep *s)
 {
     if (s->n == s->cap) {
@@ -55,6 +65,8 @@ ev_sweep_row *ev_sweep_append(ev_sweep *s)
     ev_sweep_row *r = &s->rows[s->n];
     memset(r, 0, sizeof *r);
     r->start_control = NAN;
+    r->lowest_curvature = NAN;
+    r->saddle = -1;
     size_t nc = (size_t)s->nc + 1, nv2 = (size_t)s->nv * 2 + 1;
     r->cell_p = calloc(nc, sizeof(double));
     r->cell_area = calloc(nc, sizeof(double));
@@ -152,6 +164,22 @@ int ev_sweep_write(hid_t loc, const ev_sweep *s)
     if ((st = ev_h5_write_int64(loc, "sweep/iterations", 1, d1, lb))) goto done;
     for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].collapsed_sides;
     if ((st = ev_h5_write_int32(loc, "sweep/collapsed_sides", 1, d1, ib))) goto done;
+    for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].status;
+    if ((st = ev_h5_write_int32(loc, "sweep/status", 1, d1, ib))) goto done;
+    {
+        hid_t ds = H5Dopen2(loc, "sweep/status", H5P_DEFAULT);
+        if (ds < 0) {
+            st = ev_error_set(EV_EIO, "cannot reopen sweep/status");
+            goto done;
+        }
+        st = ev_h5_attr_write_string(ds, "codes", EV_SWEEP_STATUS_CODES);
+        H5Dclose(ds);
+        if (st) goto done;
+    }
+    for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].saddle;
+    if ((st = ev_h5_write_int32(loc, "sweep/saddle", 1, d1, ib))) goto done;
+    if ((st = write_scalar(loc, "sweep/lowest_curvature", s, offsetof(ev_sweep_row, lowest_curvature), buf)))
+        goto done;
     hsize_t dc[2] = {n, (hsize_t)s->nc}, dv[3] = {n, (hsize_t)s->nv, 2};
     size_t nc = (size_t)s->nc, nv2 = (size_t)s->nv * 2;
     if ((st = write_block(loc, "sweep/cell_p", s, offsetof(ev_sweep_row, cell_p), nc, 2, dc))) goto done;
@@ -261,6 +289,41 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
         }
         free(ic);
         ic = NULL;
+    }
+    /* the outcome codes (files before 0.5.0 lack them: derived from converged and collapsed_sides) */
+    const char *onames[2] = {"sweep/status", "sweep/saddle"};
+    for (int k = 0; k < 2; k++) {
+        if (!ev_h5_exists(file, onames[k])) {
+            for (hsize_t i = 0; i < n && k == 0; i++)
+                s->rows[i].status = !s->rows[i].converged       ? EV_STATUS_CAPPED
+                                    : s->rows[i].collapsed_sides ? EV_STATUS_COLLAPSED
+                                                                 : EV_STATUS_CONVERGED;
+            continue;
+        }
+        if ((st = ev_h5_read_int64(file, onames[k], 1, dims, &ic))) goto fail;
+        if (dims[0] != n) {
+            st = ev_error_set(EV_EFORMAT, "%s has %llu rows, expected %llu", onames[k], (unsigned long long)dims[0],
+                              (unsigned long long)n);
+            goto fail;
+        }
+        for (hsize_t i = 0; i < n; i++) {
+            const int64_t v = ic[i], lo = k == 0 ? EV_STATUS_CONVERGED : -1, hi = k == 0 ? EV_STATUS_CAPPED : 1;
+            if (v < lo || v > hi) {
+                st = ev_error_set(EV_EFORMAT, "%s row %llu is %lld, expected %lld to %lld", onames[k],
+                                  (unsigned long long)i, (long long)v, (long long)lo, (long long)hi);
+                goto fail;
+            }
+            if (k == 0) s->rows[i].status = (int)v;
+            else s->rows[i].saddle = (int)v;
+        }
+        free(ic);
+        ic = NULL;
+    }
+    if (ev_h5_exists(file, "sweep/lowest_curvature")) {
+        if ((st = read_shaped(file, "sweep/lowest_curvature", 1, d1, &col))) goto fail;
+        for (hsize_t i = 0; i < n; i++) s->rows[i].lowest_curvature = col[i];
+        free(col);
+        col = NULL;
     }
     struct {
         const char *name;

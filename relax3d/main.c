@@ -15,6 +15,9 @@
 
 static const char *prog = "epivae-relax3d";
 
+#define STR_(x) #x
+#define STR(x) STR_(x) /* a macro's value as a string literal */
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -39,7 +42,7 @@ static void usage(FILE *f)
             "  --gamma-sweep A:B:N     N values of gamma at the --xi given\n"
             "  --free-box              3D: also minimize over the isotropic box scale (zero in-plane pressure)\n"
             "  --refine TOL            bisect compatible/incompatible crossings to within TOL in the control\n"
-            "  --threshold T           compatible when |<p> - p0| <= T (default 1e-8)\n"
+            "  --threshold T           compatible when every cell matches p0: max_k |p_k - p0| <= T (default 1e-6)\n"
             "Start:\n"
             "  --perturb EPS           random displacement, uniform in [-EPS, EPS] sqrt(A) per coordinate, before\n"
             "                          every relaxation (a perfect lattice is a stationary point; default 0)\n"
@@ -53,13 +56,16 @@ static void usage(FILE *f)
             "                          model and symmetric prisms in a fixed box; default) or stop there, not\n"
             "                          converged (off)\n"
             "Minimizer:\n"
-            "  --minimizer M           fire (default), cg (GSL conjugate_pr), bfgs (GSL vector_bfgs2), euler\n"
-            "                          (explicit), lbfgs (own L-BFGS), newton (damped Newton with the sparse\n"
-            "                          Hessian: projected model, or prisms without --free-box and\n"
-            "                          --general-geometry; --asymmetric: curvature part by differences)\n"
+            "  --minimizer M           auto (default: newton where it applies, else fire), fire, cg (GSL\n"
+            "                          conjugate_pr), bfgs (GSL vector_bfgs2), euler (explicit), lbfgs (own\n"
+            "                          L-BFGS), newton (damped Newton with the sparse analytic Hessian; not with\n"
+            "                          --general-geometry)\n"
             "  --ftol F                converged when max force <= F (default 1e-12 projected, 1e-10 3D)\n"
             "  --max-steps N           iteration cap per state (default 1000000, newton 2000); a capped state is\n"
             "                          reported\n"
+            "  --critical-budget N     newton: a state not converged after N iterations whose Hessian is soft is\n"
+            "                          stopped there, and reported critical if it sits at a crossing (else\n"
+            "                          relaxed on to --max-steps); default " STR(EV_RELAX_CRITICAL_BUDGET) ", 0 = off\n"
             "  --dt X                  FIRE initial step (0.02) / Euler step (1e-3)\n"
             "  --dt-max X              FIRE largest step (default 0.2)\n"
             "  --dt-stiffness C        FIRE: cap dt-max at C/sqrt(lambda_max), lambda_max estimated at the start\n"
@@ -74,7 +80,7 @@ static void usage(FILE *f)
 enum {
     O_MODEL = 256, O_ASYM, O_GENERAL, O_S0, O_GAMMA, O_KV, O_KA, O_KH, O_H0, O_KP, O_L0, O_XI, O_XISW, O_P0SW,
     O_GSW, O_FREE, O_REFINE, O_THRESH, O_PERTURB, O_SEED, O_MIN, O_FTOL, O_MAXS, O_DT, O_DTMAX, O_PROGRESS,
-    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED, O_CUSPS
+    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED, O_CUSPS, O_CRIT
 };
 
 typedef struct report_ctx {
@@ -82,18 +88,20 @@ typedef struct report_ctx {
     const char *cname;
     double ftol;
     long max_steps;
-    int nfail;
     int cusps;          /* collapsed sides are resolved (rp.cusps and a model that supports it) */
 } report_ctx;
 
-#define STR_(x) #x
-#define STR(x) STR_(x) /* a macro's value as a string literal */
 
 static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, int total)
 {
     report_ctx *c = vctx;
-    if (!row->converged) {
-        c->nfail++;
+    if (row->saddle == 1) {
+        if (c->prog.enabled && c->prog.last >= 0) fputc('\n', stderr);
+        fprintf(stderr, "%s: warning: state at %s = %.10g is a stationary point but not a minimum (its Hessian is "
+                        "indefinite; saddle = 1): a perfect lattice needs --perturb\n",
+                prog, c->cname, row->control);
+    }
+    if (!row->converged && row->status != EV_STATUS_CRITICAL) {
         if (c->prog.enabled && c->prog.last >= 0) fputc('\n', stderr);
         if (stalled == EV_MIN_MONITORED)
             fprintf(stderr, "%s: warning: state at %s = %.10g NOT converged: a side collapsed to zero length (below "
@@ -153,17 +161,18 @@ int main(int argc, char **argv)
         {"progress", no_argument, 0, O_PROGRESS},     {"quiet", no_argument, 0, O_QUIET},
         {"perturb-once", no_argument, 0, O_PONCE},    {"dt-stiffness", required_argument, 0, O_DTS},
         {"predictor", required_argument, 0, O_PRED},  {"cusps", required_argument, 0, O_CUSPS},
+        {"critical-budget", required_argument, 0, O_CRIT},
         {"help", no_argument, 0, O_HELP},             {"version", no_argument, 0, O_VERSION},
         {0, 0, 0, 0}};
     int perturb_once = 0, predictor = EV_PREDICT_NONE, cusps = 1;
     int model = EV_MODEL_VAE, asym = 0, general = 0, free_box = 0, progress = 0, quiet = 0;
     double S0 = NAN, gamma = 0.0, kV = 100.0, kA = 100.0, kh = 0.0, h0 = 1.0, kP = 0.0, L0 = NAN;
     double dt_stiff = NAN;
-    double xi = NAN, refine = 0.0, threshold = 1e-8, perturb = 0.0, ftol = NAN, dt = NAN, dt_max = NAN;
+    double xi = NAN, refine = 0.0, threshold = 1e-6, perturb = 0.0, ftol = NAN, dt = NAN, dt_max = NAN;
     int have_kV = 0, have_kA = 0, have_kh = 0, have_h0 = 0, have_kP = 0, have_L0 = 0;
-    long seed = 1, max_steps = -1, nsweep = 0;
+    long seed = 1, max_steps = -1, nsweep = 0, critical_budget = -1;
     double a = NAN, b = NAN;
-    int control = -1, nsweeps = 0, method = EV_MIN_FIRE;
+    int control = -1, nsweeps = 0, method = -1; /* -1: auto */
     const char *output = NULL, *sweep_opt = NULL;
     /* getopt permutes argv: keep the command line as given for provenance */
     /* static: reachable (not a leak) when an option error or --help exits early */
@@ -223,10 +232,11 @@ int main(int argc, char **argv)
             break;
         case O_SEED: seed = ev_opt_long(prog, "--seed", optarg, 0, 4294967295L); break;
         case O_MIN:
-            method = ev_minimize_method_from_name(optarg);
-            if (method < 0)
-                ev_usage_error(prog, "--minimizer must be fire, cg, bfgs, euler, lbfgs or newton, got '%s'", optarg);
+            method = strcmp(optarg, "auto") == 0 ? -1 : ev_minimize_method_from_name(optarg);
+            if (method < 0 && strcmp(optarg, "auto") != 0)
+                ev_usage_error(prog, "--minimizer must be auto, fire, cg, bfgs, euler, lbfgs or newton, got '%s'", optarg);
             break;
+        case O_CRIT: critical_budget = ev_opt_long(prog, "--critical-budget", optarg, 0, 1000000000000L); break;
         case O_FTOL: ftol = ev_opt_positive(prog, "--ftol", optarg); break;
         case O_MAXS: max_steps = ev_opt_long(prog, "--max-steps", optarg, 1, 1000000000000L); break;
         case O_DT: dt = ev_opt_positive(prog, "--dt", optarg); break;
@@ -271,7 +281,6 @@ int main(int argc, char **argv)
         ev_usage_error(prog, "a --p0-sweep takes p0 directly: --S0 and --gamma have no meaning there");
     if (kP > 0 && !have_L0) ev_usage_error(prog, "--kP needs the preferred apical perimeter --L0");
     if (!isfinite(ftol)) ftol = proj ? 1e-12 : 1e-10;
-    if (max_steps < 0) max_steps = method == EV_MIN_NEWTON ? 2000 : 1000000; /* a Newton step costs ~100 gradients */
 
     ev_relax_params rp;
     memset(&rp, 0, sizeof rp);
@@ -288,7 +297,13 @@ int main(int argc, char **argv)
     rp.kA = kA;
     rp.free_box = free_box;
     rp.xi = control == EV_CONTROL_XI ? a : xi;
+    const int auto_method = method < 0;
+    if (auto_method) method = ev_relax_newton_unsupported(&rp) ? EV_MIN_FIRE : EV_MIN_NEWTON;
+    if (max_steps < 0) max_steps = method == EV_MIN_NEWTON ? 2000 : 1000000; /* a Newton step costs ~100 gradients */
+    if (critical_budget > 0 && method != EV_MIN_NEWTON) ev_usage_error(prog, "--critical-budget needs the newton minimizer");
+    if (critical_budget < 0) critical_budget = method == EV_MIN_NEWTON ? EV_RELAX_CRITICAL_BUDGET : 0;
     rp.method = method;
+    rp.critical_budget = critical_budget;
     ev_minimize_defaults(method, &rp.mopts);
     if (isfinite(dt)) rp.mopts.dt = dt;
     if (isfinite(dt_max)) rp.mopts.dt_max = dt_max;
@@ -341,9 +356,21 @@ int main(int argc, char **argv)
         exit_code = EV_EXIT_INPUT;
         goto done;
     }
+    int ncount[4] = {0, 0, 0, 0}, nsaddle = 0;
+    for (int i = 0; i < sw->n; i++) {
+        ncount[sw->rows[i].status]++;
+        nsaddle += sw->rows[i].saddle == 1;
+        if (sw->rows[i].status == EV_STATUS_CRITICAL)
+            fprintf(stderr, "%s: state at %s = %.10g is critical: at a crossing, not converged within %ld iterations "
+                            "(max force %.3g), lowest curvature %.3g of max|diag H| (<= " STR(EV_RELAX_SOFT) ")\n",
+                    prog, cname, sw->rows[i].control, sw->rows[i].iterations, sw->rows[i].max_force,
+                    sw->rows[i].lowest_curvature);
+    }
     if (!quiet)
-        fprintf(stderr, "%s: %d states (%d by refinement), %d not converged, %.2f s\n", prog, sw->n,
-                sw->n - (int)nsweep, rc.nfail, ev_wall_time() - t0);
+        fprintf(stderr, "%s: %d states (%d by refinement): %d converged, %d with collapsed sides, %d critical, %d capped "
+                        "(%s), %.2f s\n",
+                prog, sw->n, sw->n - (int)nsweep, ncount[0], ncount[1], ncount[2], ncount[3],
+                ev_minimize_method_name(method), ev_wall_time() - t0);
 
     if ((st = ev_h5out_open(output, &out))) goto write_fail;
     hid_t f = out->file;
@@ -382,6 +409,8 @@ int main(int argc, char **argv)
     AS("predictor", predictor == EV_PREDICT_SECANT && !free_box ? "secant" : "none");
     AS("cusps", cusps_on ? "resolve" : "off");
     AS("minimizer", ev_minimize_method_name(method));
+    AS("minimizer_option", auto_method ? "auto" : ev_minimize_method_name(method));
+    AI("critical_budget", critical_budget);
     AD("ftol", ftol);
     AI("max_steps", max_steps);
     if (method == EV_MIN_FIRE || method == EV_MIN_EULER) AD("dt", rp.mopts.dt);
@@ -391,12 +420,16 @@ int main(int argc, char **argv)
     }
     AD("refine", refine);
     AD("threshold", threshold);
+    AS("compatibility", "max_k |p_k - p0| <= threshold");
     AS("topology", cusps_on ? "fixed (no T1 transitions; a side may end at zero length, a vertex of degree 4)"
                             : "fixed (no T1 transitions)");
     AI("t1_transitions", 0);
     AI("n_cells", t->nc);
     AI("n_vertices", t->nv);
-    AI("n_not_converged", rc.nfail);
+    AI("n_not_converged", ncount[2] + ncount[3]);
+    AI("n_critical", ncount[2]);
+    AI("n_capped", ncount[3]);
+    AI("n_saddle", nsaddle);
 #undef AS
 #undef AD
 #undef AI

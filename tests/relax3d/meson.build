@@ -8,3 +8,5 @@ test('test_cusps', find_program('test_cusps.sh'), env : test_env, suite : 'relax
      depends : [test_cusps, epivae_generate], timeout : 300)
 test('test_cli', find_program('test_cli.sh'), env : test_env, suite : 'relax3d', depends : [mktissue, relax3d_exe],
      timeout : 300)
+test('test_critical', find_program('test_critical.sh'), env : test_env, suite : 'relax3d',
+     depends : [relax3d_exe, epivae_generate, epivae_analyze], timeout : 300)

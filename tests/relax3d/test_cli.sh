@@ -94,7 +94,7 @@ S=${EPIVAE_SOURCE:?}/data/tissue_d0.493.h5
 [ $rc -eq 0 ] && [ "$(grep -c "NOT converged" "$T/se")" -eq 1 ] && ok "the state after a collapsed one converges" \
     || bad "after a collapsed side: $(cat "$T/se")"
 # a collapsed state has no force balance: the state after it starts from the last one that had
-"$R" "$S" --model projected --S0 6.35 --gamma 0 --xi-sweep 2.04:2.2:3 --minimizer newton -o "$T/restart.h5" \
+"$R" "$S" --model projected --S0 6.35 --gamma 0 --xi-sweep 2.04:2.2:3 --minimizer newton --critical-budget 0 -o "$T/restart.h5" \
     --cusps off --quiet 2> "$T/se"; rc=$?
 [ $rc -eq 0 ] && grep -q "xi = 2.12 NOT converged: a side collapsed" "$T/se" && ok "restart sweep: xi 2.12 collapses" \
     || bad "restart sweep: rc $rc $(cat "$T/se")"

@@ -78,7 +78,7 @@ int main(void)
         double lo = NAN, hi = NAN;
         for (int i = 0; i + 1 < s->n; i++) {
             CHECK(s->rows[i + 1].control >= s->rows[i].control, "rows not in control order");
-            int c0 = ev_relax_compatible(&p, &s->rows[i]), c1 = ev_relax_compatible(&p, &s->rows[i + 1]);
+            int c0 = ev_relax_compatible(&p, &s->rows[i], hex->nc), c1 = ev_relax_compatible(&p, &s->rows[i + 1], hex->nc);
             if (!c0 && c1) lo = 0.5 * (s->rows[i].control + s->rows[i + 1].control);
             if (c0 && !c1) hi = 0.5 * (s->rows[i].control + s->rows[i + 1].control);
         }
@@ -96,7 +96,7 @@ int main(void)
         int ncomp = 0;
         double dmin = INFINITY;
         for (int i = 0; i < s->n; i++) {
-            ncomp += ev_relax_compatible(&p, &s->rows[i]);
+            ncomp += ev_relax_compatible(&p, &s->rows[i], hex->nc);
             dmin = fmin(dmin, fabs(s->rows[i].mean_p - s->rows[i].p0));
         }
         CHECK(ncomp == 0, "3D S0=5.70: %d compatible states, expected none", ncomp);
@@ -115,7 +115,7 @@ int main(void)
         int nr = 0, nf = 0;
         for (int i = 0; i < s->n; i++) {
             const ev_sweep_row *r = &s->rows[i];
-            int comp = ev_relax_compatible(&p, r);
+            int comp = ev_relax_compatible(&p, r, hex->nc);
             double th = comp ? ev_theory_W_floppy(r->xi, 5.75, gammas[g]) : ev_theory_F(r->xi, 5.75, gammas[g]);
             comp ? nf++ : nr++;
             double e = fabs(r->energy / hex->nc - th) / (fabs(th) + 1e-3);
@@ -140,7 +140,7 @@ int main(void)
             for (int i = 0; i < s->n; i++) {
                 const ev_sweep_row *r = &s->rows[i];
                 double e = r->energy / hex->nc;
-                if (ev_relax_compatible(&p, r)) {
+                if (ev_relax_compatible(&p, r, hex->nc)) {
                     double th = ev_theory_W_floppy(r->xi, 5.75, 0.2);
                     worst_floppy = fmax(worst_floppy, fabs(e - th) / fabs(th));
                 } else {
