@@ -12,9 +12,9 @@
  * Checked against finite differences of the analytic gradient (tests/relax3d).
  *
  * Asymmetric prisms (SM I geometry, apical and basal vertices independent):
- * ev_hessian_eval_asym, whose outer-product part is exact and whose geometric
- * curvature part is a central difference of the analytic gradients
- * (hessian_asym.c states the formula and its error). */
+ * ev_hessian_eval_asym, exact as well: outer products of the gradients of V,
+ * S and P plus their second derivatives (ev_prism_cell_hess and the side-length
+ * Hessians; hessian_asym.c states the formula). */
 #ifndef EV_HESSIAN_H
 #define EV_HESSIAN_H
 

@@ -51,6 +51,17 @@ typedef struct ev_prism_cell {
  * gradients. */
 void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int want_grad, ev_prism_cell *pc);
 
+/* Second derivatives of the same prism: H [6n][6n] (row-major, full,
+ * symmetric; row and column 3p + k = coordinate k of point p) is overwritten
+ * with cV d2V + cS d2S + cL d2A_lat. Exact, from the fan triangulation:
+ * a triangle's area |t|/2, t = u x w (u, w its corners relative to the face
+ * centre), has d2|t| = J^T (I - th th^T) J / |t| plus the bilinear part
+ * th . (du x dw' + du' x dw) (J = dt/d(u, w), th = t/|t|); a triangle's
+ * volume (1/6) c . (r x r') is trilinear; the centre c = (1/m) sum r enters
+ * linearly. Triangles of zero area add no area curvature (their area
+ * gradient is taken as 0). */
+void ev_prism_cell_hess(int n, const double *a, const double *b, double h, double cV, double cS, double cL, double *H);
+
 /* Unwrapped apical a[n][2] and basal b[n][2] coordinates of cell c, shifted
  * so that a_0 is the origin (cell-local coordinates, so that results do not
  * depend on where the cell sits in the box): a by minimum-image steps along

@@ -179,23 +179,7 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
             /* side j -> nx: length Hessian (I - e e^T)/l, times E_P */
             double ex = a[xn] - a[xj], ey = a[yn] - a[yj], l = sqrt(ex * ex + ey * ey);
             if (!(l > 0.0)) continue; /* a collapsed side: no length Hessian (its gradient is taken as 0 too) */
-            double ux = ex / l, uy = ey / l, s = d.P / l;
-            double Mxx = s * (1.0 - ux * ux), Myy = s * (1.0 - uy * uy), Mxy = -s * ux * uy;
-            H[xj * m + xj] += Mxx;
-            H[yj * m + yj] += Myy;
-            H[xj * m + yj] += Mxy;
-            H[xn * m + xn] += Mxx;
-            H[yn * m + yn] += Myy;
-            H[xn * m + yn] += Mxy;
-            /* off-diagonal blocks -M between j and nx */
-            const int rj[2] = {xj, yj}, rn[2] = {xn, yn};
-            const double Mb[2][2] = {{Mxx, Mxy}, {Mxy, Myy}};
-            for (int p = 0; p < 2; p++)
-                for (int q = 0; q < 2; q++) {
-                    int r = rj[p], col = rn[q];
-                    if (r < col) H[r * m + col] -= Mb[p][q];
-                    else H[col * m + r] -= Mb[p][q];
-                }
+            ev_hessian_add_side(H, m, xj, yj, xn, yn, ex, ey, l, d.P);
         }
         const int *q = map ? ev_hessian_map_cell(map, c) : NULL;
         for (int i = 0; i < m; i++) {

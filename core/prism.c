@@ -86,9 +86,9 @@ static inline void scatter(int m, const int *idx, const double *gf, double s, do
         for (int k = 0; k < 3; k++) G[3 * idx[i] + k] += s * gf[3 * i + k];
 }
 
-void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int want_grad, ev_prism_cell *pc)
+/* The 2n points P[2n][3] of the prism (layout in ev_prism.h). */
+static void cell_points(int n, const double *a, const double *b, double h, double *P)
 {
-    double P[2 * EV_MAX_SIDES * 3];
     for (int j = 0; j < n; j++) {
         P[3 * j] = a[2 * j];
         P[3 * j + 1] = a[2 * j + 1];
@@ -97,6 +97,32 @@ void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int w
         P[3 * (n + j) + 1] = b[2 * j + 1];
         P[3 * (n + j) + 2] = 0.0;
     }
+}
+
+/* Face f of the prism with n sides and points P (0 apical, 1 basal, 2 + j the
+ * lateral quad B_j B_j+1 A_j+1 A_j), outward oriented: its points idx[m] and
+ * their coordinates r[m][3]. Returns m. */
+static int cell_face(int n, const double *P, int f, int *idx, double *r)
+{
+    int m = n;
+    if (f < 2)
+        for (int i = 0; i < n; i++) idx[i] = f == 0 ? i : n + (n - 1 - i);
+    else {
+        const int j = f - 2, k = (j + 1 == n) ? 0 : j + 1;
+        m = 4;
+        idx[0] = n + j;
+        idx[1] = n + k;
+        idx[2] = k;
+        idx[3] = j;
+    }
+    for (int i = 0; i < m; i++) memcpy(r + 3 * i, P + 3 * idx[i], 3 * sizeof *r);
+    return m;
+}
+
+void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int want_grad, ev_prism_cell *pc)
+{
+    double P[2 * EV_MAX_SIDES * 3];
+    cell_points(n, a, b, h, P);
     pc->n = n;
     pc->V = pc->S = pc->A_ap = pc->A_bas = pc->A_lat = 0.0;
     if (want_grad) {
@@ -108,39 +134,144 @@ void ev_prism_cell_eval(int n, const double *a, const double *b, double h, int w
     double r[EV_MAX_SIDES * 3], ga[EV_MAX_SIDES * 3], gv[EV_MAX_SIDES * 3];
     int idx[EV_MAX_SIDES];
     double *pga = want_grad ? ga : NULL, *pgv = want_grad ? gv : NULL;
-    /* apical and basal faces */
-    for (int side = 0; side < 2; side++) {
-        for (int i = 0; i < n; i++) idx[i] = side == 0 ? i : n + (n - 1 - i);
-        for (int i = 0; i < n; i++) memcpy(r + 3 * i, P + 3 * idx[i], 3 * sizeof *r);
-        double A = ev_prism_polygon_area(n, r, pga);
-        double V = ev_prism_face_volume(n, r, pgv);
-        if (side == 0) pc->A_ap = A;
-        else pc->A_bas = A;
+    for (int f = 0; f < n + 2; f++) {
+        const int m = cell_face(n, P, f, idx, r);
+        double A = ev_prism_polygon_area(m, r, pga);
+        double V = ev_prism_face_volume(m, r, pgv);
+        if (f == 0) pc->A_ap = A;
+        else if (f == 1) pc->A_bas = A;
+        else pc->A_lat += A;
         pc->S += A;
         pc->V += V;
         if (want_grad) {
-            scatter(n, idx, ga, 1.0, pc->gS);
-            scatter(n, idx, gv, 1.0, pc->gV);
+            scatter(m, idx, ga, 1.0, pc->gS);
+            if (f >= 2) scatter(m, idx, ga, 1.0, pc->gL);
+            scatter(m, idx, gv, 1.0, pc->gV);
         }
     }
-    /* lateral quads B_j B_j+1 A_j+1 A_j */
-    for (int j = 0; j < n; j++) {
-        int k = (j + 1 == n) ? 0 : j + 1;
-        idx[0] = n + j;
-        idx[1] = n + k;
-        idx[2] = k;
-        idx[3] = j;
-        for (int i = 0; i < 4; i++) memcpy(r + 3 * i, P + 3 * idx[i], 3 * sizeof *r);
-        double A = ev_prism_polygon_area(4, r, pga);
-        double V = ev_prism_face_volume(4, r, pgv);
-        pc->A_lat += A;
-        pc->S += A;
-        pc->V += V;
-        if (want_grad) {
-            scatter(4, idx, ga, 1.0, pc->gS);
-            scatter(4, idx, ga, 1.0, pc->gL);
-            scatter(4, idx, gv, 1.0, pc->gV);
+}
+
+/* The cross-product matrix [v]x (row-major 3x3): [v]x w = v x w, times s. */
+static inline void skew(const double v[3], double s, double S[9])
+{
+    S[0] = 0.0;
+    S[1] = -s * v[2];
+    S[2] = s * v[1];
+    S[3] = s * v[2];
+    S[4] = 0.0;
+    S[5] = -s * v[0];
+    S[6] = -s * v[1];
+    S[7] = s * v[0];
+    S[8] = 0.0;
+}
+
+/* E[3P.., 3Q..] += M (3x3 row-major), E with leading dimension ld. */
+static inline void add_block(double *E, int ld, int P, int Q, const double M[9])
+{
+    for (int k = 0; k < 3; k++)
+        for (int l = 0; l < 3; l++) E[(size_t)(3 * P + k) * ld + 3 * Q + l] += M[3 * k + l];
+}
+
+/* sA d2A + sV d2V of the face r[m][3] (area and volume term as
+ * ev_prism_polygon_area and ev_prism_face_volume) added into the cell matrix
+ * H (leading dimension ld) at the points idx[m]. The fan's triangles are
+ * differentiated in the m points and the centre c (extended point m), which
+ * is then eliminated by the chain rule of c = (1/m) sum r. */
+static void face_hess(int m, const double *r, const int *idx, double sA, double sV, double *H, int ld)
+{
+    enum { LE = 3 * (EV_MAX_SIDES + 1) };
+    double E[LE * LE];
+    const int le = 3 * (m + 1);
+    for (int i = 0; i < le; i++) memset(E + (size_t)i * le, 0, (size_t)le * sizeof *E);
+    double c[3] = {0, 0, 0};
+    for (int i = 0; i < m; i++)
+        for (int k = 0; k < 3; k++) c[k] += r[3 * i + k];
+    for (int k = 0; k < 3; k++) c[k] /= m;
+    for (int mu = 0; mu < m; mu++) {
+        const int nu = (mu + 1 == m) ? 0 : mu + 1, pt[3] = {mu, nu, m};
+        const double *ra = r + 3 * mu, *rb = r + 3 * nu;
+        double M[9];
+        /* volume (sV/6) c . (ra x rb): trilinear, blocks d2/dra drb = -[c]x,
+         * d2/dra dc = [rb]x, d2/drb dc = -[ra]x (and their transposes) */
+        const double sv = sV / 6.0;
+        skew(c, -sv, M);
+        add_block(E, le, mu, nu, M);
+        skew(c, sv, M);
+        add_block(E, le, nu, mu, M);
+        skew(rb, sv, M);
+        add_block(E, le, mu, m, M);
+        skew(rb, -sv, M);
+        add_block(E, le, m, mu, M);
+        skew(ra, -sv, M);
+        add_block(E, le, nu, m, M);
+        skew(ra, sv, M);
+        add_block(E, le, m, nu, M);
+        /* area (sA/2) |t|, t = u x w, u = ra - c, w = rb - c: with dt = J (du, dw),
+         * J = [-[w]x, [u]x], d2|t| = J^T (I - th th^T) J / |t| + [0, -[th]x; [th]x, 0] */
+        double u[3], w[3], t[3];
+        for (int k = 0; k < 3; k++) {
+            u[k] = ra[k] - c[k];
+            w[k] = rb[k] - c[k];
         }
+        cross(u, w, t);
+        const double tn = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+        if (tn == 0.0 || sA == 0.0) continue; /* a degenerate triangle: no area gradient either */
+        const double th[3] = {t[0] / tn, t[1] / tn, t[2] / tn};
+        double J[18], Q[18], T6[36]; /* J, Q = (I - th th^T) J: [3][6]; T6 = d2(sA |t| / 2)/d(u, w)2 [6][6] */
+        skew(w, -1.0, M);
+        for (int k = 0; k < 3; k++)
+            for (int l = 0; l < 3; l++) J[6 * k + l] = M[3 * k + l];
+        skew(u, 1.0, M);
+        for (int k = 0; k < 3; k++)
+            for (int l = 0; l < 3; l++) J[6 * k + 3 + l] = M[3 * k + l];
+        for (int l = 0; l < 6; l++) {
+            const double p = th[0] * J[l] + th[1] * J[6 + l] + th[2] * J[12 + l];
+            for (int k = 0; k < 3; k++) Q[6 * k + l] = J[6 * k + l] - th[k] * p;
+        }
+        const double s = 0.5 * sA;
+        for (int i = 0; i < 6; i++)
+            for (int l = 0; l < 6; l++)
+                T6[6 * i + l] = s * (J[i] * Q[l] + J[6 + i] * Q[6 + l] + J[12 + i] * Q[12 + l]) / tn;
+        skew(th, s, M);
+        for (int k = 0; k < 3; k++)
+            for (int l = 0; l < 3; l++) {
+                T6[6 * k + 3 + l] -= M[3 * k + l];
+                T6[6 * (3 + k) + l] += M[3 * k + l];
+            }
+        /* (u, w) = (ra - c, rb - c): point p of (ra, rb, c) enters u with cu[p], w with cw[p] */
+        static const double cu[3] = {1, 0, -1}, cw[3] = {0, 1, -1};
+        for (int p = 0; p < 3; p++)
+            for (int q = 0; q < 3; q++) {
+                const double f[4] = {cu[p] * cu[q], cu[p] * cw[q], cw[p] * cu[q], cw[p] * cw[q]};
+                if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0 && f[3] == 0.0) continue;
+                for (int k = 0; k < 3; k++)
+                    for (int l = 0; l < 3; l++)
+                        M[3 * k + l] = f[0] * T6[6 * k + l] + f[1] * T6[6 * k + 3 + l] + f[2] * T6[6 * (3 + k) + l] +
+                                       f[3] * T6[6 * (3 + k) + 3 + l];
+                add_block(E, le, pt[p], pt[q], M);
+            }
+    }
+    /* eliminate c: H_ij += E_ij + (E_ic + E_cj) / m + E_cc / m^2 */
+    const double im = 1.0 / m;
+    const int cc = 3 * m;
+    for (int i = 0; i < 3 * m; i++) {
+        const double *Ei = E + (size_t)i * le, *Ec = E + (size_t)(cc + i % 3) * le;
+        double *Hi = H + (size_t)(3 * idx[i / 3] + i % 3) * ld;
+        for (int j = 0; j < 3 * m; j++)
+            Hi[3 * idx[j / 3] + j % 3] += Ei[j] + im * (Ei[cc + j % 3] + Ec[j]) + im * im * Ec[cc + j % 3];
+    }
+}
+
+void ev_prism_cell_hess(int n, const double *a, const double *b, double h, double cV, double cS, double cL, double *H)
+{
+    double P[2 * EV_MAX_SIDES * 3], r[EV_MAX_SIDES * 3];
+    int idx[EV_MAX_SIDES];
+    const int ld = 6 * n;
+    memset(H, 0, (size_t)ld * ld * sizeof *H);
+    cell_points(n, a, b, h, P);
+    for (int f = 0; f < n + 2; f++) {
+        const int m = cell_face(n, P, f, idx, r);
+        face_hess(m, r, idx, f < 2 ? cS : cS + cL, cV, H, ld);
     }
 }
 

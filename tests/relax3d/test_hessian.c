@@ -9,11 +9,14 @@
  *     the symmetric-prism VAE energy with every term on (kV, S0, gamma, kh,
  *     kP) and for the projected model, on a disordered tissue whose cells
  *     straddle the periodic boundary; entries outside the pattern vanish.
- *  2b. Asymmetric prisms (ev_hessian_eval_asym): the same comparison, every
- *     apical and basal coordinate and h, all terms on, on a disordered tissue
- *     with random apical/basal offsets straddling the boundary; the pattern
- *     of two layers holds both layers of every vertex pair sharing a cell,
- *     and the mapped assembly equals the searched one bit for bit.
+ *  2b. Asymmetric prisms (ev_hessian_eval_asym, exact): the same comparison,
+ *     every apical and basal coordinate and h, all terms on, on a disordered
+ *     tissue with random apical/basal offsets straddling the boundary, against
+ *     the five-point stencil of the gradient (step 1e-3: its error, truncation
+ *     O(step^4) plus round-off O(eps |g| / step), is ~3e-11), relative error
+ *     <= 1e-10; the pattern of two layers holds both layers of every vertex
+ *     pair sharing a cell, and the mapped assembly equals the searched one
+ *     bit for bit.
  *  3. Supernodal factor (sparse_impl.h internals): on the 6x6 and a
  *     1024-cell (32x32) tissue pattern and on torus grid graphs with block 1
  *     and 3 (odd supernode and update sizes, kernel tails), random diagonally
@@ -255,37 +258,43 @@ static void grad(const fd_model *md, const double *x, double h, double *g, doubl
 }
 
 /* K (order m; hcol [m], hh: the h column and corner when md has a height)
- * against central differences of the gradient, column by column from x0 [m]. */
+ * against differences of the gradient, column by column from x0 [m], relative
+ * error (to max|diag K|, at least 1) <= tol: central (step eps) with order 2,
+ * the five-point stencil (g(-2e) - 8 g(-e) + 8 g(e) - g(2e)) / 12e with order 4. */
 static void check_fd(const char *name, const fd_model *md, const ev_sparse *K, const double *hcol, double hh,
-                     const double *x0, double h)
+                     const double *x0, double h, int order, double eps, double tol)
 {
     const int m = ev_sparse_order(K), withh = md->vp != NULL, nu = m + withh;
-    double *x = malloc(m * sizeof *x), *gp = malloc(m * sizeof *gp), *gm = malloc(m * sizeof *gm);
+    double *x = malloc(m * sizeof *x), *fd = calloc(nu, sizeof *fd), *g = malloc(m * sizeof *g);
     double scale = 0, maxerr = 0;
     for (int i = 0; i < m; i++) scale = fmax(scale, fabs(ev_sparse_get(K, i, i)));
-    const double eps = 1e-6;
+    static const double off2[2] = {1, -1}, w2[2] = {0.5, -0.5};
+    static const double off4[4] = {2, 1, -1, -2}, w4[4] = {-1.0 / 12, 8.0 / 12, -8.0 / 12, 1.0 / 12};
+    const int ns = order == 4 ? 4 : 2;
+    const double *off = order == 4 ? off4 : off2, *wt = order == 4 ? w4 : w2;
     for (int j = 0; j < nu; j++) {
-        double ghp, ghm, hp = h, hm = h;
-        memcpy(x, x0, m * sizeof *x);
-        if (j < m) x[j] += eps;
-        else hp += eps;
-        grad(md, x, hp, gp, &ghp);
-        if (j < m) x[j] -= 2 * eps;
-        else hm -= eps;
-        grad(md, x, hm, gm, &ghm);
+        memset(fd, 0, nu * sizeof *fd);
+        for (int q = 0; q < ns; q++) {
+            double gh, hq = h;
+            memcpy(x, x0, m * sizeof *x);
+            if (j < m) x[j] += off[q] * eps;
+            else hq += off[q] * eps;
+            grad(md, x, hq, g, &gh);
+            for (int i = 0; i < m; i++) fd[i] += wt[q] * g[i] / eps;
+            if (withh) fd[m] += wt[q] * gh / eps;
+        }
         for (int i = 0; i < nu; i++) {
-            double fd = i < m ? (gp[i] - gm[i]) / (2 * eps) : (ghp - ghm) / (2 * eps);
             double an = (i < m && j < m) ? ev_sparse_get(K, i, j) : (i < m) ? hcol[i] : (j < m) ? hcol[j] : hh;
-            double err = fabs(fd - an) / fmax(1.0, scale);
+            double err = fabs(fd[i] - an) / fmax(1.0, scale);
             if (err > maxerr) maxerr = err;
-            CHECK(err <= 1e-6, "%s: H[%d][%d] FD %.10g analytic %.10g", name, i, j, fd, an);
+            CHECK(err <= tol, "%s: H[%d][%d] FD %.10g analytic %.10g", name, i, j, fd[i], an);
         }
     }
-    fprintf(stderr, "%s: Hessian vs FD of the gradient: max error %.2g (relative to max|diag| %.3g)\n", name, maxerr,
-            scale);
+    fprintf(stderr, "%s: Hessian vs FD (order %d, step %g) of the gradient: max error %.2g (relative to max|diag| %.3g)\n",
+            name, order, eps, maxerr, scale);
     free(x);
-    free(gp);
-    free(gm);
+    free(fd);
+    free(g);
 }
 
 /* Two assemblies of one pattern give the same bits. */
@@ -316,7 +325,7 @@ static void test_fd(const char *name, const ev_tissue *t, const ev_vae_params *v
         ev_sparse_free(K2);
     }
     fd_model md = {t, vp, pp};
-    check_fd(name, &md, K, hcol, hh, t->pos, h);
+    check_fd(name, &md, K, hcol, hh, t->pos, h, 2, 1e-6, 1e-6);
     free(hcol);
     ev_sparse_free(K);
 }
@@ -351,7 +360,7 @@ static void test_fd_asym(const char *name, ev_tissue *t, const ev_vae_params *vp
     memcpy(x0, t->pos, 2 * nv * sizeof *x0);
     memcpy(x0 + 2 * nv, t->pos_basal, 2 * nv * sizeof *x0);
     fd_model md = {t, vp, NULL};
-    check_fd(name, &md, K, hcol, hh, x0, h);
+    check_fd(name, &md, K, hcol, hh, x0, h, 4, 1e-3, 1e-10);
     free(hcol);
     free(x0);
     ev_hessian_map_free(map);
