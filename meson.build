@@ -16,6 +16,11 @@ hdf5_hl_dep = cc.find_library('hdf5_serial_hl', required : false)
 if not hdf5_hl_dep.found()
   hdf5_hl_dep = cc.find_library('hdf5_hl', required : true)
 endif
+# METIS (nested-dissection order of the sparse Newton factor); Debian ships no pkg-config file.
+metis_dep = dependency('metis', required : false)
+if not metis_dep.found()
+  metis_dep = cc.find_library('metis', has_headers : ['metis.h'], required : true)
+endif
 
 subdir('core')
 subdir('generator')

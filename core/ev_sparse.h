@@ -4,11 +4,13 @@
  * The pattern is given as a graph of nnode nodes with `block` unknowns each
  * (unknown b*node + r, r < block): node i couples to node j (all block x block
  * entries) when i == j or j is a neighbour of i. At allocation the nodes are
- * put in exact minimum-degree order (ties: the smallest node index), which
- * keeps the fill of L small on planar meshes, and the factor's structure is
+ * put in a fill-reducing order, METIS nested dissection (METIS_NodeND with a
+ * fixed seed: the same pattern gives the same order and so the same bits on
+ * every run) followed by the postorder of its elimination tree; the unknowns
+ * of a node stay together and in their order. The factor's structure is
  * computed once (elimination tree, column counts). Every later factorization
- * is numeric only: A + shift I = L D L^T in the permuted order, up-looking
- * (row by row along the elimination tree), L unit lower triangular.
+ * is numeric only: A + shift I = L D L^T in the permuted order (supernodal,
+ * left-looking; sparse_impl.h), L unit lower triangular.
  *
  * Shapes: order m = block * nnode; the stored values are the upper triangle
  * of the permuted matrix by columns (each unordered pair once). */

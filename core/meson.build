@@ -12,9 +12,9 @@ ev_version_h = configure_file(input : 'ev_version.h.in', output : 'ev_version.h'
   configuration : {'VERSION' : meson.project_version()})
 
 epivae_lib = library('epivae', core_sources, ev_version_h,
-  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep],
+  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep, metis_dep],
   install : true)
 
 epivae_dep = declare_dependency(link_with : epivae_lib,
   include_directories : include_directories('.'),
-  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep])
+  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep, metis_dep])

@@ -24,8 +24,7 @@ ev_sparse *ev_sparse_alloc_graph(int nnode, int block, const int *adj_ptr, const
     if (!s || !order || !npos) goto nomem;
     const int m = nnode * block;
     s->m = m;
-    if (ev_sparse_min_degree(nnode, adj_ptr, adj, order)) goto fail;
-    if (ev_sparse_postorder(nnode, adj_ptr, adj, order)) goto fail;
+    if (ev_sparse_fill_order(nnode, adj_ptr, adj, order)) goto fail;
     for (int q = 0; q < nnode; q++) npos[order[q]] = q;
     s->perm = malloc((size_t)m * sizeof(int));
     s->iperm = malloc((size_t)m * sizeof(int));

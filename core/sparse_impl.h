@@ -51,14 +51,13 @@ struct ev_sparse {
  * far beyond a block (into values they then ignore). */
 #define EV_SPARSE_LX_PAD 16
 
-/* Exact minimum-degree order of a node graph (CSR adjacency, symmetric, self
- * loops ignored): order[q] = node eliminated q-th. EV_OK or EV_ENOMEM. */
-int ev_sparse_min_degree(int nn, const int *ptr, const int *adj, int *order);
-
-/* Postorder the elimination tree of the node graph in the node order
- * order[nn] (in place): children before parents, the order stays a
- * fill-equivalent order. EV_OK or EV_ENOMEM. */
-int ev_sparse_postorder(int nn, const int *ptr, const int *adj, int *order);
+/* Fill-reducing order of a node graph (CSR adjacency, symmetric, self loops
+ * and duplicates ignored): METIS nested dissection (METIS_NodeND, fixed seed:
+ * the same graph gives the same order), then the postorder of the
+ * elimination tree in that order (children before parents; fill-equivalent,
+ * and it makes the columns of every subtree contiguous). order[q] = node at
+ * position q. EV_OK, EV_ENOMEM or EV_EINVAL (METIS refused the graph). */
+int ev_sparse_fill_order(int nn, const int *ptr, const int *adj, int *order);
 
 /* From s->m, s->Ap, s->Ai: column counts, flops, supernodes, row lists,
  * assembly map and the numeric workspace. EV_OK or EV_ENOMEM. */

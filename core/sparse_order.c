@@ -1,78 +1,65 @@
-/* ev_sparse fill-reducing order: exact minimum degree on the node graph and
- * the postorder of its elimination tree (see sparse_impl.h). */
+/* ev_sparse fill-reducing order: METIS nested dissection of the node graph
+ * and the postorder of its elimination tree (see sparse_impl.h). */
 #include "sparse_impl.h"
 
 #include "ev_error.h"
 
-#include <stdint.h>
+#include <metis.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* ---- exact minimum-degree order of the node graph (bitset elimination graph) ---- */
+/* METIS's random choices (matchings, initial separators) start from this
+ * seed: the same graph gives the same order on every run. */
+#define ND_SEED 1
 
-static int popcount64(uint64_t x) { return __builtin_popcountll(x); }
-
-int ev_sparse_min_degree(int nn, const int *ptr, const int *adj, int *order)
+/* Nested-dissection order of the node graph (METIS_NodeND): order[q] = node
+ * at position q. METIS gets the graph without self loops and duplicates. */
+static int nested_dissection(int nn, const int *ptr, const int *adj, int *order)
 {
-    const size_t W = ((size_t)nn + 63) / 64;
-    uint64_t *g = calloc((size_t)nn * W, sizeof *g), *nb = calloc(W, sizeof *nb);
-    int *deg = malloc((size_t)nn * sizeof *deg);
-    char *alive = malloc((size_t)nn);
-    if (!g || !nb || !deg || !alive) {
-        free(g);
-        free(nb);
-        free(deg);
-        free(alive);
-        return ev_error_set(EV_ENOMEM, "out of memory ordering a sparse matrix of %d nodes", nn);
+    int st = EV_OK;
+    idx_t *xadj = malloc(((size_t)nn + 1) * sizeof *xadj), *adjncy = malloc(((size_t)ptr[nn] + 1) * sizeof *adjncy);
+    idx_t *perm = malloc((size_t)nn * sizeof *perm), *iperm = malloc((size_t)nn * sizeof *iperm);
+    int *mark = malloc((size_t)nn * sizeof *mark);
+    if (!xadj || !adjncy || !perm || !iperm || !mark) {
+        st = ev_error_set(EV_ENOMEM, "out of memory ordering a sparse matrix of %d nodes", nn);
+        goto done;
     }
-    for (int i = 0; i < nn; i++)
-        for (int p = ptr[i]; p < ptr[i + 1]; p++) {
-            int j = adj[p];
-            if (j == i) continue;
-            g[(size_t)i * W + (size_t)j / 64] |= 1ull << (j % 64);
-            g[(size_t)j * W + (size_t)i / 64] |= 1ull << (i % 64);
-        }
+    idx_t ne = 0;
+    for (int i = 0; i < nn; i++) mark[i] = -1;
     for (int i = 0; i < nn; i++) {
-        int d = 0;
-        for (size_t k = 0; k < W; k++) d += popcount64(g[(size_t)i * W + k]);
-        deg[i] = d;
-        alive[i] = 1;
-    }
-    for (int s = 0; s < nn; s++) {
-        int v = -1;
-        for (int i = 0; i < nn; i++)
-            if (alive[i] && (v < 0 || deg[i] < deg[v])) v = i;
-        order[s] = v;
-        alive[v] = 0;
-        uint64_t *gv = g + (size_t)v * W;
-        memcpy(nb, gv, W * sizeof *nb);
-        /* eliminating v joins its neighbours into a clique */
-        for (size_t k = 0; k < W; k++)
-            for (uint64_t bits = nb[k]; bits; bits &= bits - 1) {
-                int u = (int)(k * 64) + __builtin_ctzll(bits);
-                uint64_t *gu = g + (size_t)u * W;
-                int d = 0;
-                for (size_t q = 0; q < W; q++) {
-                    gu[q] |= nb[q];
-                    if (q == (size_t)u / 64) gu[q] &= ~(1ull << (u % 64));
-                    if (q == (size_t)v / 64) gu[q] &= ~(1ull << (v % 64));
-                    d += popcount64(gu[q]);
-                }
-                deg[u] = d;
+        xadj[i] = ne;
+        mark[i] = i;
+        for (int p = ptr[i]; p < ptr[i + 1]; p++)
+            if (mark[adj[p]] != i) {
+                mark[adj[p]] = i;
+                adjncy[ne++] = adj[p];
             }
-        memset(gv, 0, W * sizeof *gv);
     }
-    free(g);
-    free(nb);
-    free(deg);
-    free(alive);
-    return EV_OK;
+    xadj[nn] = ne;
+    idx_t options[METIS_NOPTIONS], nv = nn;
+    METIS_SetDefaultOptions(options);
+    options[METIS_OPTION_NUMBERING] = 0;
+    options[METIS_OPTION_SEED] = ND_SEED;
+    int r = METIS_NodeND(&nv, xadj, adjncy, NULL, options, perm, iperm);
+    if (r != METIS_OK) {
+        st = ev_error_set(r == METIS_ERROR_MEMORY ? EV_ENOMEM : EV_EINVAL,
+                          "METIS_NodeND failed (status %d) ordering a sparse matrix of %d nodes", r, nn);
+        goto done;
+    }
+    for (int q = 0; q < nn; q++) order[q] = (int)perm[q];
+done:
+    free(xadj);
+    free(adjncy);
+    free(perm);
+    free(iperm);
+    free(mark);
+    return st;
 }
 
 /* Elimination tree of the node graph in the order order[] (parent[q] is a
  * position, -1 for a root; Liu's walk with a visit stamp), then a depth-first
  * postorder (children in increasing position, roots likewise). */
-int ev_sparse_postorder(int nn, const int *ptr, const int *adj, int *order)
+static int postorder(int nn, const int *ptr, const int *adj, int *order)
 {
     int *npos = malloc((size_t)nn * sizeof *npos), *parent = malloc((size_t)nn * sizeof *parent);
     int *flag = malloc((size_t)nn * sizeof *flag), *head = malloc((size_t)nn * sizeof *head);
@@ -130,4 +117,10 @@ done:
     free(stack);
     free(out);
     return st;
+}
+
+int ev_sparse_fill_order(int nn, const int *ptr, const int *adj, int *order)
+{
+    int st = nested_dissection(nn, ptr, adj, order);
+    return st ? st : postorder(nn, ptr, adj, order);
 }

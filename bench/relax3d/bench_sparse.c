@@ -1,11 +1,17 @@
-/* Speed of the sparse LDL^T solver (ev_sparse) on a tissue's Hessian.
- *   bench_sparse [TISSUE.h5 [REPS]]      (default data/tissue_d0.437.h5, 21)
- * Builds the vertex Hessian pattern (ev_hessian_pattern: fill-reducing order
- * and symbolic analysis), fills it with the projected-model Hessian (kA = 100,
- * p0 = 3.9) at the file's positions and reports, on one line per case:
- * order m, nnz(A), nnz(L), factorization flops, analysis time (order +
- * symbolic), then for each shift the median over REPS of the factorization
- * CPU time, the solve time and the relative residual of (A + shift I) x = b.
+/* Speed of the sparse LDL^T solver (ev_sparse) on a tissue's Hessians.
+ *   bench_sparse [TISSUE.h5 [REPS [LAYERS]]]   (default data/tissue_d0.437.h5, 21, both)
+ * Two patterns of the tissue (LAYERS 1 or 2: only that one): the vertex
+ * Hessian (ev_hessian_pattern, block 2, filled with the projected-model
+ * Hessian, kA = 100, p0 = 3.9, at the file's positions) and the asymmetric
+ * two-layer one (ev_hessian_pattern_layers(t, 2), filled with the asymmetric
+ * VAE Hessian, S0 = 5.9, kV = 100, h = 1, basal = apical positions). For
+ * each it reports, on one line: order m, nnz(A), nnz(L), factorization
+ * flops, the analysis time (ev_hessian_pattern*: graph, fill-reducing order
+ * and symbolic analysis), the median time of the
+ * fill-reducing order alone (ev_sparse_fill_order on the node graph read
+ * back from the pattern; over REPS runs, fewer when they take more than 2 s);
+ * then for each shift the median over REPS of the factorization CPU time,
+ * the solve time and the relative residual of (A + shift I) x = b.
  *   big:   shift = 10 max|diag A| (positive definite)
  *   small: shift = 1e-9 max|diag A| (the Newton floor; the matrix may be
  *          indefinite: the plain factor may stop early, status printed), and
@@ -15,6 +21,7 @@
  * Times are this thread's CPU time (robust against other processes). The
  * checksum (sum of x) shows that repeated runs give the same bits. */
 #include "epivae.h"
+#include "sparse_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -85,31 +92,79 @@ static void run_case(const char *label, ev_sparse *K, double shift, double delta
            label, shift, 1e3 * mf, 1e-9 * ev_sparse_factor_flops(K) / mf, 1e3 * median(ts, reps), res, nmod, sum);
 }
 
-int main(int argc, char **argv)
+/* median CPU time of ev_sparse_fill_order on K's node graph (block unknowns
+ * per node, read back from the upper triangle of the permuted pattern) */
+static double order_time(const ev_sparse *K, int block, int reps)
 {
-    const char *path = argc > 1 ? argv[1] : "data/tissue_d0.437.h5";
-    int reps = argc > 2 ? atoi(argv[2]) : 21;
-    if (reps < 1) reps = 1;
-    ev_h5_init();
-    ev_tissue *t = NULL;
-    if (ev_tissue_load(path, &t, NULL)) {
-        fprintf(stderr, "bench_sparse: %s\n", ev_error_message());
-        return 1;
+    const int nn = K->m / block;
+    int *cnt = calloc((size_t)nn + 1, sizeof *cnt), *ptr = malloc(((size_t)nn + 1) * sizeof *ptr);
+    int *adj = malloc((size_t)2 * ev_sparse_nnz(K) * sizeof *adj), *order = malloc((size_t)nn * sizeof *order);
+    double *t = malloc((size_t)reps * sizeof *t), total = 0;
+    /* node column q (permuted) holds its neighbours p <= q; original node perm[q block] / block */
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass) {
+            ptr[0] = 0;
+            for (int v = 0; v < nn; v++) ptr[v + 1] = ptr[v] + cnt[v];
+            memset(cnt, 0, (size_t)nn * sizeof *cnt);
+        }
+        for (int q = 0; q < nn; q++) {
+            int col = q * block, u = K->perm[col] / block;
+            for (int p = K->Ap[col]; p < K->Ap[col + 1]; p += block) {
+                int v = K->perm[K->Ai[p]] / block;
+                if (v == u) continue;
+                if (pass) {
+                    adj[ptr[u] + cnt[u]] = v;
+                    adj[ptr[v] + cnt[v]] = u;
+                }
+                cnt[u]++;
+                cnt[v]++;
+            }
+        }
     }
+    int n = 0;
+    while (n < reps && total < 2.0) {
+        double c0 = cpu_time();
+        if (ev_sparse_fill_order(nn, ptr, adj, order)) fprintf(stderr, "bench_sparse: %s\n", ev_error_message());
+        t[n] = cpu_time() - c0;
+        total += t[n++];
+    }
+    double med = median(t, n);
+    free(cnt);
+    free(ptr);
+    free(adj);
+    free(order);
+    free(t);
+    return med;
+}
+
+/* one pattern: analysis, order, then the four shifts */
+static void bench_pattern(const char *path, ev_tissue *t, int layers, int reps)
+{
     double c0 = cpu_time();
-    ev_sparse *K = ev_hessian_pattern(t);
+    ev_sparse *K = ev_hessian_pattern_layers(t, layers);
     double ta = cpu_time() - c0;
     if (!K) {
         fprintf(stderr, "bench_sparse: %s\n", ev_error_message());
-        return 1;
+        exit(1);
     }
     const int m = ev_sparse_order(K);
-    ev_projected_params pp = {.kA = 100, .p0 = 3.9};
-    ev_hessian_eval(t, NULL, &pp, t->pos, 0.0, K, NULL, NULL, NULL);
+    if (layers == 1) {
+        ev_projected_params pp = {.kA = 100, .p0 = 3.9};
+        ev_hessian_eval(t, NULL, &pp, t->pos, 0.0, K, NULL, NULL, NULL);
+    } else {
+        ev_vae_params vp = {.S0 = 5.9, .kV = 100, .h0 = 1, .asymmetric = 1};
+        if (ev_hessian_eval_asym(t, &vp, t->pos, t->pos, 1.0, K, NULL, NULL, NULL)) {
+            fprintf(stderr, "bench_sparse: %s\n", ev_error_message());
+            exit(1);
+        }
+    }
     double dmax = 0;
     for (int i = 0; i < m; i++) dmax = fmax(dmax, fabs(ev_sparse_get(K, i, i)));
-    printf("sample %s: %d cells, order %d, nnz(A) %zu, nnz(L) %zu, flops %.4g, analysis %.2f ms, max|diag| %.4g\n",
-           path, t->nc, m, ev_sparse_nnz(K), ev_sparse_nnz_L(K), ev_sparse_factor_flops(K), 1e3 * ta, dmax);
+    double to = order_time(K, 2, reps);
+    printf("sample %s, %s: %d cells, order %d, nnz(A) %zu, nnz(L) %zu, flops %.4g, analysis %.2f ms, "
+           "fill order %.2f ms, max|diag| %.4g\n",
+           path, layers == 1 ? "vertex pattern (projected)" : "two-layer pattern (asymmetric vae)", t->nc, m,
+           ev_sparse_nnz(K), ev_sparse_nnz_L(K), ev_sparse_factor_flops(K), 1e3 * ta, 1e3 * to, dmax);
     double *b = malloc((size_t)m * sizeof *b), *x = malloc((size_t)m * sizeof *x), *y = malloc((size_t)m * sizeof *y);
     double *tf = malloc((size_t)reps * sizeof *tf), *ts = malloc((size_t)reps * sizeof *ts);
     for (int i = 0; i < m; i++) b[i] = sin(1.0 + 0.37 * i); /* a fixed, dense right-hand side */
@@ -126,6 +181,26 @@ int main(int argc, char **argv)
     free(tf);
     free(ts);
     ev_sparse_free(K);
+}
+
+int main(int argc, char **argv)
+{
+    const char *path = argc > 1 ? argv[1] : "data/tissue_d0.437.h5";
+    int reps = argc > 2 ? atoi(argv[2]) : 21;
+    if (reps < 1) reps = 1;
+    const int layers = argc > 3 ? atoi(argv[3]) : 0;
+    ev_h5_init();
+    ev_tissue *t = NULL;
+    if (ev_tissue_load(path, &t, NULL)) {
+        fprintf(stderr, "bench_sparse: %s\n", ev_error_message());
+        return 1;
+    }
+    if (!t->edge_v && ev_tissue_build_edges(t)) {
+        fprintf(stderr, "bench_sparse: %s\n", ev_error_message());
+        return 1;
+    }
+    if (layers != 2) bench_pattern(path, t, 1, reps);
+    if (layers != 1) bench_pattern(path, t, 2, reps);
     ev_tissue_free(t);
     return 0;
 }

@@ -25,12 +25,23 @@
  *     bits as the plain one, and on an indefinite one its solution satisfies
  *     (A + E) x = b with E diagonal, >= 0, nonzero on at most nmod unknowns;
  *     two factorizations, and the AVX2 and portable kernels, give the same
- *     bits. */
+ *     bits.
+ *  4. Fill-reducing order (ev_sparse_fill_order): perm is a permutation that
+ *     keeps every node's unknowns together and in order, the same on a
+ *     second allocation; on tiny graphs (1, 2, 3 nodes, isolated nodes, no
+ *     edges at all, self loops and duplicate neighbours) the factor solves a
+ *     random diagonally dominant system to a relative residual <= 1e-12; the
+ *     projected-model Hessian of the 6x6 tissue (shifted to twice the first
+ *     shift 1e-3 max|diag| 2^k that factors) solves to the dense Cholesky solution within 1e-12
+ *     relative; nnz(L) of the 32x32 tissue pattern is at most 110 m (nested
+ *     dissection: 104 m; an exact minimum-degree order: 101 m). */
 #include "rx_common.h"
 #include "../ev_test.h"
 
 #include "sparse_impl.h"
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
 #include <string.h>
 
 static void test_sparse(const ev_tissue *t)
@@ -359,6 +370,128 @@ static void test_fd_asym(const char *name, ev_tissue *t, const ev_vae_params *vp
     ev_sparse_free(K2);
 }
 
+/* perm of K (nnode nodes of block unknowns): a permutation moving whole nodes */
+static void check_perm(const char *name, const ev_sparse *K, int nnode, int block)
+{
+    const int m = ev_sparse_order(K);
+    CHECK(m == nnode * block, "%s: order %d, expected %d", name, m, nnode * block);
+    int *seen = calloc(m, sizeof *seen), bad = 0;
+    for (int q = 0; q < m; q++) {
+        int u = K->perm[q];
+        if (u < 0 || u >= m || seen[u]++ || K->iperm[u] != q) bad++;
+        else if (q % block && u != K->perm[q - 1] + 1) bad++; /* a node's unknowns stay together, in order */
+    }
+    CHECK(bad == 0, "%s: perm is not a node permutation (%d bad positions)", name, bad);
+    free(seen);
+}
+
+/* a graph of n nodes from an edge list (e[k][0], e[k][1]), both directions */
+static ev_sparse *edge_pattern(int n, int block, int ne, const int (*e)[2])
+{
+    int *ptr = calloc(n + 1, sizeof *ptr), *adj = malloc((2 * ne + 1) * sizeof *adj), *c = calloc(n, sizeof *c);
+    for (int k = 0; k < ne; k++) {
+        ptr[e[k][0] + 1]++;
+        ptr[e[k][1] + 1]++;
+    }
+    for (int v = 0; v < n; v++) ptr[v + 1] += ptr[v];
+    for (int k = 0; k < ne; k++) {
+        adj[ptr[e[k][0]] + c[e[k][0]]++] = e[k][1];
+        adj[ptr[e[k][1]] + c[e[k][1]]++] = e[k][0];
+    }
+    ev_sparse *K = ev_sparse_alloc_graph(n, block, ptr, adj);
+    free(ptr);
+    free(adj);
+    free(c);
+    return K;
+}
+
+static void test_order(void)
+{
+    /* tiny graphs */
+    static const int e2[][2] = {{0, 1}}, e3path[][2] = {{0, 1}, {1, 2}, {1, 2}, {1, 1}}, e3iso[][2] = {{0, 2}},
+                     e3tri[][2] = {{0, 1}, {1, 2}, {2, 0}}, e7[][2] = {{0, 3}, {3, 5}, {1, 6}, {6, 1}, {4, 4}};
+    struct {
+        const char *name;
+        int n, ne;
+        const int (*e)[2];
+    } g[] = {{"1 node", 1, 0, NULL},           {"2 nodes", 2, 1, e2},         {"3-path (duplicate, self loop)", 3, 4, e3path},
+             {"3 nodes, 1 isolated", 3, 1, e3iso}, {"triangle", 3, 3, e3tri},  {"5 isolated nodes", 5, 0, NULL},
+             {"7 nodes, 2 components, isolated", 7, 5, e7}};
+    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(r, 31);
+    for (size_t k = 0; k < sizeof g / sizeof g[0]; k++)
+        for (int block = 1; block <= 2; block++) {
+            ev_sparse *K = edge_pattern(g[k].n, block, g[k].ne, g[k].e);
+            CHECK(K != NULL, "%s: alloc: %s", g[k].name, ev_error_message());
+            if (!K) continue;
+            check_perm(g[k].name, K, g[k].n, block);
+            const int m = ev_sparse_order(K);
+            sp_fill(K, r, 1.0);
+            double b[16], x[16];
+            for (int i = 0; i < m; i++) b[i] = 2 * gsl_rng_uniform(r) - 1;
+            CHECK(ev_sparse_factor(K, 0.0) == EV_OK, "%s: factor: %s", g[k].name, ev_error_message());
+            ev_sparse_solve(K, b, x);
+            double res = sp_residual(K, 0.0, b, x);
+            CHECK(res <= 1e-12, "%s (block %d): residual %.3g", g[k].name, block, res);
+            ev_sparse_free(K);
+        }
+    gsl_rng_free(r);
+
+    /* a Hessian against the dense Cholesky solve */
+    ev_tissue *t = rx_disordered(6, 6, 0.12, 0.0, 0.37, 0.61, 5);
+    ev_sparse *K = ev_hessian_pattern(t);
+    CHECK(K != NULL, "6x6 pattern: %s", ev_error_message());
+    check_perm("6x6 tissue", K, t->nv, 2);
+    const int m = ev_sparse_order(K);
+    ev_projected_params pp = {.kA = 100, .p0 = 3.9};
+    ev_hessian_eval(t, NULL, &pp, t->pos, 0.0, K, NULL, NULL, NULL);
+    double dmax = 0;
+    for (int i = 0; i < m; i++) dmax = fmax(dmax, fabs(ev_sparse_get(K, i, i)));
+    /* twice the first shift 1e-3 max|diag| 2^k at which the sparse factor exists */
+    double shift = 1e-3 * dmax;
+    while (ev_sparse_factor(K, shift) != EV_OK && shift < dmax) shift *= 2.0;
+    shift *= 2.0;
+    gsl_set_error_handler_off();
+    gsl_matrix *A = gsl_matrix_alloc(m, m);
+    gsl_vector *bv = gsl_vector_alloc(m), *xv = gsl_vector_alloc(m);
+    for (int i = 0; i < m; i++) {
+        for (int j = 0; j < m; j++) gsl_matrix_set(A, i, j, ev_sparse_get(K, i, j) + (i == j ? shift : 0.0));
+        gsl_vector_set(bv, i, sin(1.0 + 0.37 * i));
+    }
+    CHECK(gsl_linalg_cholesky_decomp1(A) == 0, "6x6 Hessian + shift is not positive definite (dense)");
+    gsl_linalg_cholesky_solve(A, bv, xv);
+    double *x = malloc(m * sizeof *x), dx = 0, nx = 0;
+    CHECK(ev_sparse_factor(K, shift) == EV_OK, "6x6 Hessian: factor: %s", ev_error_message());
+    ev_sparse_solve(K, bv->data, x);
+    for (int i = 0; i < m; i++) {
+        dx = fmax(dx, fabs(x[i] - gsl_vector_get(xv, i)));
+        nx = fmax(nx, fabs(gsl_vector_get(xv, i)));
+    }
+    fprintf(stderr, "order: 6x6 Hessian + %.3g I: sparse vs dense solve %.2g (relative)\n", shift, dx / nx);
+    CHECK(dx <= 1e-12 * nx, "6x6 Hessian: sparse and dense solves differ by %.3g (max |x| %.3g)", dx, nx);
+    free(x);
+    gsl_matrix_free(A);
+    gsl_vector_free(bv);
+    gsl_vector_free(xv);
+    ev_sparse_free(K);
+    ev_tissue_free(t);
+
+    /* 32x32 tissue: fill and the same order twice */
+    t = rx_disordered(32, 32, 0.1, 0.0, 0.21, 0.43, 9);
+    K = ev_hessian_pattern(t);
+    ev_sparse *K2 = ev_hessian_pattern(t);
+    CHECK(K && K2, "32x32 pattern: %s", ev_error_message());
+    check_perm("32x32 tissue", K, t->nv, 2);
+    const int m2 = ev_sparse_order(K);
+    fprintf(stderr, "order: 32x32 tissue: m %d, nnz(L) %zu (%.1f m)\n", m2, ev_sparse_nnz_L(K),
+            (double)ev_sparse_nnz_L(K) / m2);
+    CHECK(ev_sparse_nnz_L(K) <= (size_t)110 * m2, "32x32 tissue: nnz(L) %zu > 110 m", ev_sparse_nnz_L(K));
+    CHECK(memcmp(K->perm, K2->perm, m2 * sizeof *K->perm) == 0, "32x32 tissue: two allocations order differently");
+    ev_sparse_free(K);
+    ev_sparse_free(K2);
+    ev_tissue_free(t);
+}
+
 int main(void)
 {
     ev_tissue *t = rx_disordered(6, 6, 0.12, 0.0, 0.37, 0.61, 5);
@@ -401,5 +534,6 @@ int main(void)
     K = grid_pattern(17, 13, 3);
     test_supernodal("supernodal grid 17x13 block 3", K, 1);
     ev_sparse_free(K);
+    test_order();
     return ev_test_finish("test_hessian");
 }
