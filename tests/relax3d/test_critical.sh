@@ -1,10 +1,11 @@
 #!/bin/sh
-# States at the transition (ev_relax.h): on an 8x8 disordered tissue made
-# here, a 3D xi sweep crosses the rigidity transition; the state at the upper
-# crossing is reported critical within the critical budget, with its
-# evidence (soft Hessian, a change of compatibility next to it); the same
-# sweep with tiny --max-steps, or a run away from a crossing, reports capped
-# states and never critical ones; a perfect lattice relaxed without a
+# States at the transition (ev_relax.h): the first 16 states of the 3D
+# benchmark sweep of data/tissue_d0.437.h5 cross the rigidity transition
+# (columnar -> cuboidal); the states at the crossing are reported critical
+# within the critical budget, with their evidence (soft Hessian, a change of
+# compatibility next to them); without the budget no state is critical; on
+# an 8x8 disordered tissue made here, tiny --max-steps at a crossing or away
+# from one gives capped states, never critical ones; a perfect lattice relaxed without a
 # perturbation where it is unstable is flagged as a saddle; the analyzer
 # counts critical and capped states and refuses a threshold other than the
 # refined file's.
@@ -21,9 +22,11 @@ bad() { echo "FAIL: $*"; fail=1; }
     -o "$T/t.h5" --quiet || { echo "cannot make the tissue"; exit 1; }
 "$B/generator/epivae-generate" --preset hex --nx 8 --ny 8 -o "$T/hex.h5" --quiet || exit 1
 
-"$R" "$T/t.h5" --S0 5.9 --gamma 0 --xi-sweep 0.5:2.0:100 -o "$T/crit.h5" 2> "$T/se" || bad "sweep: $(cat "$T/se")"
+S=${EPIVAE_SOURCE:?}/data/tissue_d0.437.h5
+"$R" "$S" --S0 5.9 --gamma 0 --xi-sweep 0.5:0.7272727272727273:16 -o "$T/crit.h5" 2> "$T/se" || bad "sweep: $(cat "$T/se")"
 grep -q "is critical: at a crossing" "$T/se" && ok "a critical state is named" || bad "no critical state named: $(cat "$T/se")"
-"$R" "$T/t.h5" --S0 5.9 --gamma 0 --xi-sweep 0.5:2.0:100 --critical-budget 0 -o "$T/nocrit.h5" --quiet 2> "$T/se0" \
+"$R" "$S" --S0 5.9 --gamma 0 --xi-sweep 0.6:0.7272727272727273:6 --critical-budget 0 --max-steps 500 -o "$T/nocrit.h5" \
+    --quiet 2> "$T/se0" \
     || bad "sweep without critical budget"
 "$R" "$T/t.h5" --S0 5.9 --gamma 0 --xi-sweep 1.2:1.35:4 --max-steps 3 -o "$T/cap3.h5" --quiet 2> /dev/null \
     || bad "capped sweep at the crossing"

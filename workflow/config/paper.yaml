@@ -27,21 +27,8 @@ levels: [d0.493, d0.437, d0.213]
 ordered: hex
 disordered: d0.437
 
-# Minimizer per tissue (and per model: {projected: M, vae: M}), for the sweeps newton supports
-# (projected model; symmetric prisms without a free box); FIRE (the tool's default) elsewhere. On the
-# ordered lattice newton is 64x faster with the same result; on the disordered d0.437 sample a
-# projected xi sweep (S0 5.9, 29 states) took 16.9 s CPU with newton and 95 s with FIRE, the same
-# energies to 1e-14 in 26 states, 3 in other local minima (~1e-5) (docs/workflow.md). The 3D sweeps
-# of disordered tissues stay on FIRE: there Newton can end in a stuck state next to the crossings
-# (docs/relax3d.md). The asymmetric Fig. S5 states (model key `asymmetric`) use newton: with FIRE
-# the states at L0 <= 3.74 took 3e5 - 1e6 iterations (700 - 4400 s each); newton reached the same
-# energy at L0 = 3.5 (40.81757228487296 against FIRE's ...312) in 1147 iterations (docs/relax3d.md).
-minimizer:
-  hex: newton
-  d0.493: {projected: newton}
-  d0.437: {projected: newton, asymmetric: newton}
-  d0.213: {projected: newton}
-newton_max_steps: 2000
+# Minimizer: the tool's default (--minimizer auto: newton wherever it applies, else FIRE). A key
+# `minimizer: {TISSUE: METHOD}` or `{TISSUE: {projected: M, vae: M, asymmetric: M}}` overrides it.
 newton_max_steps_asymmetric: 10000
 
 projected: {perturb: 1.0e-3, ftol: 1.0e-12, max_steps: 1000000, seed: 1}
