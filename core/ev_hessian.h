@@ -63,6 +63,26 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
                      const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
                      double *hh);
 
+/* Hessian of the symmetric-prism VAE energy (closed-form geometry, not
+ * p->asymmetric nor p->general) in a box scaled isotropically by lambda:
+ * W(x, h, sigma) = W(lambda x, h) with sigma = ln lambda, x the positions in
+ * the frame of the box at lambda = 1 (ev_relax's free box). pos [nv][2] are
+ * the scaled positions r = lambda x, in t's box (which must be the scaled
+ * box); on return, all in the units of x, h and sigma:
+ *   K (pattern of ev_hessian_pattern(t)) = d2W/dx2 = lambda^2 d2W/dr2;
+ *   hcol [nv][2] = d2W/dx dh = lambda d2W/dr dh;
+ *   scol [nv][2] = d2W/dx dsigma = lambda sum_cells [(2 E_A + 2A E_AA + P E_AP) gA
+ *                                                  + (E_P + 2A E_AP + P E_PP) gP];
+ *   corner = {d2W/dh2, d2W/dh dsigma, d2W/dsigma2} with
+ *     d2W/dh dsigma = sum_cells 2A E_Ah + P E_Ph,
+ *     d2W/dsigma2 = sum_cells 4A^2 E_AA + 4AP E_AP + P^2 E_PP + 4A E_A + P E_P
+ * (A, P, gA, gP of the scaled cells; E_* of ev_hessian_vae_cell: a cell's
+ * A scales as lambda^2, P as lambda, so dA/dsigma = 2A, dP/dsigma = P).
+ * hcol, scol and corner must not be NULL. map as for ev_hessian_eval. With
+ * lambda = 1, K and hcol are those of ev_hessian_eval. */
+void ev_hessian_eval_box(const ev_tissue *t, const ev_vae_params *p, const double *pos, double lambda, double h,
+                         ev_sparse *K, const ev_hessian_map *map, double *hcol, double *scol, double corner[3]);
+
 /* Hessian of the asymmetric-prism VAE energy (p->asymmetric; every term of
  * ev_vae.h) at apical pos[nv][2], basal basal[nv][2] and height h: K (pattern
  * of ev_hessian_pattern_layers(t, 2)) is overwritten with the vertex block

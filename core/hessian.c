@@ -145,17 +145,24 @@ void ev_hessian_map_free(ev_hessian_map *map)
     free(map);
 }
 
-void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
-                     const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
-                     double *hh)
+/* The sums of ev_hessian_eval and ev_hessian_eval_box: pos are the positions
+ * r (in t's box), K receives lambda^2 d2W/dr2, hcol lambda d2W/dr dh, and
+ * when scol is not NULL it receives d2W/dx dsigma and corner[3] the
+ * d2W/dh2, d2W/dh dsigma, d2W/dsigma2 of the scaled energy (ev_hessian.h);
+ * otherwise *hh (may be NULL) receives d2W/dh2. */
+static void eval_cells(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
+                       const double *pos, double h, double lambda, ev_sparse *K, const ev_hessian_map *map,
+                       double *hcol, double *hh, double *scol, double *corner)
 {
     enum { M = 2 * EV_MAX_SIDES };
     double a[M], b[M], gA[M], gP[M];
     double H[M * M]; /* upper triangle of the cell block, row-major [m][m] */
+    const double l2 = lambda * lambda;
     ev_sparse_zero(K);
     double *Kx = ev_sparse_values(K);
     if (hcol) memset(hcol, 0, (size_t)t->nv * 2 * sizeof *hcol);
-    double dhh = 0.0;
+    if (scol) memset(scol, 0, (size_t)t->nv * 2 * sizeof *scol);
+    double dhh = 0.0, dhs = 0.0, dss = 0.0;
     for (int c = 0; c < t->nc; c++) {
         const int *cv = t->cell_v + (size_t)c * EV_MAX_SIDES;
         int n = ev_prism_unwrap(t, c, pos, NULL, a, b, NULL), m = 2 * n;
@@ -198,15 +205,41 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
                 }
         }
         const int *q = map ? ev_hessian_map_cell(map, c) : NULL;
+        /* sigma = ln lambda: dA/dsigma = 2A, dP/dsigma = P, d gA/dsigma = gA, d gP/dsigma = 0 */
+        const double sA = 2.0 * d.A + 2.0 * A * d.AA + P * d.AP, sP = d.P + 2.0 * A * d.AP + P * d.PP;
         for (int i = 0; i < m; i++) {
             int gi = ev_hessian_local_unknown(t, cv, n, i);
             if (q)
-                for (int k = i; k < m; k++) Kx[*q++] += H[i * m + k];
+                for (int k = i; k < m; k++) Kx[*q++] += l2 * H[i * m + k];
             else
-                for (int k = i; k < m; k++) ev_sparse_add(K, gi, ev_hessian_local_unknown(t, cv, n, k), H[i * m + k]);
-            if (hcol) hcol[gi] += d.Ah * gA[i] + d.Ph * gP[i];
+                for (int k = i; k < m; k++)
+                    ev_sparse_add(K, gi, ev_hessian_local_unknown(t, cv, n, k), l2 * H[i * m + k]);
+            if (hcol) hcol[gi] += lambda * (d.Ah * gA[i] + d.Ph * gP[i]);
+            if (scol) scol[gi] += lambda * (sA * gA[i] + sP * gP[i]);
         }
         dhh += d.hh;
+        if (scol) {
+            dhs += 2.0 * A * d.Ah + P * d.Ph;
+            dss += 4.0 * A * A * d.AA + 4.0 * A * P * d.AP + P * P * d.PP + 4.0 * A * d.A + P * d.P;
+        }
     }
     if (hh) *hh = dhh;
+    if (corner) {
+        corner[0] = dhh;
+        corner[1] = dhs;
+        corner[2] = dss;
+    }
+}
+
+void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
+                     const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
+                     double *hh)
+{
+    eval_cells(t, vae, proj, pos, h, 1.0, K, map, hcol, hh, NULL, NULL);
+}
+
+void ev_hessian_eval_box(const ev_tissue *t, const ev_vae_params *p, const double *pos, double lambda, double h,
+                         ev_sparse *K, const ev_hessian_map *map, double *hcol, double *scol, double corner[3])
+{
+    eval_cells(t, p, NULL, pos, h, lambda, K, map, hcol, NULL, scol, corner);
 }

@@ -16,7 +16,7 @@ const char *ev_relax_newton_unsupported(const ev_relax_params *p)
 {
     if (p->model == EV_MODEL_PROJECTED) return NULL;
     if (p->vae.general) return "the newton minimizer does not support --general-geometry";
-    if (p->free_box) return "the newton minimizer does not support --free-box";
+    if (p->free_box && p->vae.asymmetric) return "the newton minimizer does not support --free-box with --asymmetric";
     return NULL;
 }
 
@@ -41,12 +41,28 @@ static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, v
 }
 
 /* Prisms; asymmetric ones have the basal positions at x + ib (absolute
- * coordinates) and the two-layer pattern. */
+ * coordinates) and the two-layer pattern. The free box (symmetric prisms):
+ * positions lambda x in the box lambda ref_box, B [2][m] (rows x_h, x_s),
+ * D [2][2]; the collective unknowns carry 1/sqrt(nv) as in fdf_vae. */
 static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *params)
 {
     ev_relax *r = params;
     double h = x[r->ih] / r->sq, hh;
     int st = EV_OK;
+    if (r->p.free_box) {
+        const size_t m = r->ih;
+        const double lambda = exp(x[r->is] / r->sq), q2 = r->sq * r->sq;
+        double corner[3];
+        for (size_t i = 0; i < m; i++) r->work[i] = lambda * x[i];
+        r->t->box[0] = lambda * r->ref_box[0];
+        r->t->box[1] = lambda * r->ref_box[1];
+        ev_hessian_eval_box(r->t, &r->p.vae, r->work, lambda, h, K, r->hmap, B, B + m, corner);
+        for (size_t i = 0; i < 2 * m; i++) B[i] /= r->sq;
+        D[0] = corner[0] / q2;
+        D[1] = D[2] = corner[1] / q2;
+        D[3] = corner[2] / q2;
+        return EV_OK;
+    }
     if (r->p.vae.asymmetric) st = ev_hessian_eval_asym(r->t, &r->p.vae, x, x + r->ib, h, K, r->hmap, B, &hh);
     else ev_hessian_eval(r->t, &r->p.vae, NULL, positions_of(r, x), h, K, r->hmap, B, &hh);
     for (size_t i = 0; i < r->ih; i++) B[i] /= r->sq;
@@ -454,10 +470,21 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
     return EV_OK;
 }
 
+int ev_relax_eval(ev_relax *r, const double *x, double *f, double *g, double *B, double *D)
+{
+    const int proj = r->p.model == EV_MODEL_PROJECTED;
+    int st = (proj ? fdf_projected : fdf_vae)(x, f, g, r);
+    if (!st && B) {
+        if (!r->K) return ev_error_set(EV_EINVAL, "the relaxer has no Hessian (not the newton minimizer)");
+        st = (proj ? hess_projected : hess_vae)(x, r->K, B, D, r);
+    }
+    return st;
+}
+
 int ev_relax_gradient(ev_relax *r, double *f, double *g)
 {
     pack(r);
-    int st = (r->p.model == EV_MODEL_PROJECTED ? fdf_projected : fdf_vae)(r->x, f, g, r);
+    int st = ev_relax_eval(r, r->x, f, g, NULL, NULL);
     unpack(r, r->x);
     return st;
 }

@@ -45,6 +45,14 @@ static inline double ev_relax_box_area(const ev_tissue *t) { return t->box[0] * 
  * energy's error. */
 int ev_relax_gradient(ev_relax *r, double *f, double *g);
 
+/* The minimizer's functions at unknowns x [r->ndof] (in the frame of the last
+ * pack: ev_relax_gradient, ev_relax_minimize): the energy *f, the gradient g
+ * [r->ndof] and, when B is not NULL (newton relaxers only), the Hessian:
+ * r->K, B [k][2 npair] and D [k][k] (k = ndof - 2 npair collective
+ * unknowns, ev_newton.h). With free_box it leaves t's box at the one of x.
+ * EV_OK or the energy's error. */
+int ev_relax_eval(ev_relax *r, const double *x, double *f, double *g, double *B, double *D);
+
 /* After a run stopped because a side collapsed (stalled == EV_MIN_MONITORED),
  * with r->p.cusps: contract the collapsed sides, relax the contracted tissue,
  * put it back with those sides at zero length and test the subgradient

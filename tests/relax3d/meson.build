@@ -1,6 +1,6 @@
 # tests for relax3d
 mktissue = executable('mktissue', 'mktissue.c', dependencies : epivae_dep)
-foreach name : ['test_vae_grad', 'test_prism', 'test_hex_physics', 'test_minimizers', 'test_sweep_io', 'test_hessian', 'test_resolution', 'test_newton_check']
+foreach name : ['test_vae_grad', 'test_prism', 'test_hex_physics', 'test_minimizers', 'test_sweep_io', 'test_hessian', 'test_resolution', 'test_newton_check', 'test_freebox']
   test(name, executable(name, name + '.c', dependencies : epivae_dep), env : test_env, suite : 'relax3d')
 endforeach
 test_cusps = executable('test_cusps', 'test_cusps.c', dependencies : epivae_dep)

@@ -48,7 +48,7 @@ usage_case "kA in 3D" "$H" --S0 5.8 --xi 1 --kA 5 $O
 usage_case "two sweeps" "$H" --model projected --p0-sweep 3.6:4:5 --xi-sweep 1:2:3 $O
 usage_case "bad minimizer" "$H" --S0 5.8 --xi 1 --minimizer simplex $O
 usage_case "newton with --general-geometry" "$H" --S0 5.8 --xi 1 --minimizer newton --general-geometry $O
-usage_case "newton with --free-box" "$H" --S0 5.8 --xi 1 --minimizer newton --free-box $O
+usage_case "newton with --free-box --asymmetric" "$H" --S0 5.8 --xi 1 --minimizer newton --free-box --asymmetric $O
 usage_case "bad predictor" "$H" --S0 5.8 --xi-sweep 0.8:1:3 --predictor quadratic $O
 usage_case "bad cusps" "$H" --S0 5.8 --xi-sweep 0.8:1:3 --cusps maybe $O
 usage_case "ftol 0" "$H" --S0 5.8 --xi 1 --ftol 0 $O

@@ -14,6 +14,14 @@
  *     with random apical/basal offsets straddling the boundary; the pattern
  *     of two layers holds both layers of every vertex pair sharing a cell,
  *     and the mapped assembly equals the searched one bit for bit.
+ *  2c. Free box (ev_hessian_eval_box through the relaxer's Newton Hessian,
+ *     relax_impl.h): the full bordered Hessian K, B [2][m], D [2][2] in the
+ *     minimizer's unknowns (x, x_h = h sqrt(nv), x_s = ln(lambda) sqrt(nv))
+ *     against central differences of the minimizer's gradient, column by
+ *     column, at lambda != 1, relative error (to max(1, max|diag|)) <= 1e-7,
+ *     for several S0 and gamma, kV 10 .. 1e4, with and without kh and kP, on
+ *     a disordered tissue straddling the boundary; entries outside the
+ *     pattern vanish, D is symmetric.
  *  3. Supernodal factor (sparse_impl.h internals): on the 6x6 and a
  *     1024-cell (32x32) tissue pattern and on torus grid graphs with block 1
  *     and 3 (odd supernode and update sizes, kernel tails), random diagonally
@@ -29,6 +37,7 @@
 #include "rx_common.h"
 #include "../ev_test.h"
 
+#include "relax_impl.h"
 #include "sparse_impl.h"
 
 #include <string.h>
@@ -359,6 +368,63 @@ static void test_fd_asym(const char *name, ev_tissue *t, const ev_vae_params *vp
     ev_sparse_free(K2);
 }
 
+/* Free box: the relaxer's bordered Hessian at its unknowns (positions scaled
+ * by lambda = exp(sigma), h scaled by hfac) against central differences of
+ * its gradient. */
+static void test_fd_box(const char *name, const ev_tissue *t, const ev_vae_params *vp, double sigma, double hfac)
+{
+    ev_relax_params p = rx_params(EV_MODEL_VAE, vp->S0, vp->gamma);
+    p.vae = *vp;
+    p.free_box = 1;
+    p.xi = 0.93;
+    p.method = EV_MIN_NEWTON;
+    ev_minimize_defaults(EV_MIN_NEWTON, &p.mopts);
+    ev_relax *r = ev_relax_alloc(t, &p);
+    CHECK(r != NULL, "%s: relaxer: %s", name, ev_error_message());
+    if (!r) return;
+    const int n = (int)r->ndof, m = (int)(2 * r->npair), k = n - m;
+    CHECK(k == 2 && r->is == (size_t)m + 1, "%s: %d collective unknowns", name, k);
+    double f, *g = malloc(n * sizeof *g), *x0 = malloc(n * sizeof *x0), *x = malloc(n * sizeof *x);
+    double *gp = malloc(n * sizeof *gp), *gm = malloc(n * sizeof *gm), *B = malloc(2 * m * sizeof *B), D[4];
+    CHECK(ev_relax_gradient(r, &f, g) == EV_OK, "%s: gradient: %s", name, ev_error_message());
+    memcpy(x0, r->x, n * sizeof *x0);
+    x0[r->ih] *= hfac;
+    x0[r->is] = sigma * r->sq;
+    CHECK(ev_relax_eval(r, x0, &f, g, B, D) == EV_OK, "%s: Hessian: %s", name, ev_error_message());
+    CHECK(D[1] == D[2], "%s: D not symmetric", name);
+    double scale = fmax(fabs(D[0]), fabs(D[3])), maxerr = 0;
+    for (int i = 0; i < m; i++) scale = fmax(scale, fabs(ev_sparse_get(r->K, i, i)));
+    const double eps = 1e-6;
+    int bad = 0;
+    for (int j = 0; j < n; j++) {
+        memcpy(x, x0, n * sizeof *x);
+        x[j] += eps;
+        ev_relax_eval(r, x, &f, gp, NULL, NULL);
+        x[j] -= 2 * eps;
+        ev_relax_eval(r, x, &f, gm, NULL, NULL);
+        for (int i = 0; i < n; i++) {
+            double fd = (gp[i] - gm[i]) / (2 * eps);
+            double an = (i < m && j < m) ? ev_sparse_get(r->K, i, j)
+                        : (i < m)        ? B[(j - m) * m + i]
+                        : (j < m)        ? B[(i - m) * m + j]
+                                         : D[(i - m) * 2 + (j - m)];
+            double err = fabs(fd - an) / fmax(1.0, scale);
+            if (err > maxerr) maxerr = err;
+            if (err > 1e-7 && bad++ < 5) CHECK(0, "%s: H[%d][%d] FD %.10g analytic %.10g", name, i, j, fd, an);
+        }
+    }
+    CHECK(bad == 0, "%s: %d entries off by more than 1e-7", name, bad);
+    fprintf(stderr, "%s: free-box Hessian vs FD of the gradient: max error %.2g (relative to max|diag| %.3g), "
+                    "D = [%.6g %.6g; %.6g]\n", name, maxerr, scale, D[0], D[1], D[3]);
+    free(g);
+    free(x0);
+    free(x);
+    free(gp);
+    free(gm);
+    free(B);
+    ev_relax_free(r);
+}
+
 int main(void)
 {
     ev_tissue *t = rx_disordered(6, 6, 0.12, 0.0, 0.37, 0.61, 5);
@@ -375,6 +441,12 @@ int main(void)
     test_fd("vae (kV, S0, gamma)", t, &v0, NULL, 0.8);
     ev_projected_params pp = {.kA = 100, .p0 = 3.75};
     test_fd("projected", t, NULL, &pp, 0);
+    test_fd_box("free box (all terms)", t, &vp, 0.07, 1.1);
+    test_fd_box("free box (kV, S0, gamma)", t, &v0, -0.05, 0.9);
+    ev_vae_params vb = {.S0 = 5.85, .gamma = 0.15, .kV = 10000, .h0 = 1};
+    test_fd_box("free box (kV 1e4, S0 5.85)", t, &vb, 0.03, 1.02);
+    ev_vae_params vc = {.S0 = 5.4, .gamma = -0.2, .kV = 100, .kh = 2.0, .h0 = 0.8, .kP = 0.3, .L0 = 3.9};
+    test_fd_box("free box (S0 5.4, kh, kP)", t, &vc, -0.1, 1.0);
     {
         ev_tissue *ta = rx_disordered(5, 6, 0.1, 0.12, 0.41, 0.67, 13);
         CHECK(ta && ev_tissue_validate(ta) == EV_OK, "asymmetric tissue invalid: %s", ev_error_message());
