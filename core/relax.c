@@ -53,7 +53,8 @@ static int hess_vae(const double *x, ev_sparse *K, double *B, double *D, void *p
         const size_t m = r->ih;
         const double lambda = exp(x[r->is] / r->sq), q2 = r->sq * r->sq;
         double corner[3];
-        for (size_t i = 0; i < m; i++) r->work[i] = lambda * x[i];
+        const double *pos = positions_of(r, x); /* may be r->work: scaled in place */
+        for (size_t i = 0; i < m; i++) r->work[i] = lambda * pos[i];
         r->t->box[0] = lambda * r->ref_box[0];
         r->t->box[1] = lambda * r->ref_box[1];
         ev_hessian_eval_box(r->t, &r->p.vae, r->work, lambda, h, K, r->hmap, B, B + m, corner);
@@ -226,14 +227,15 @@ ev_relax *ev_relax_alloc(const ev_tissue *input, const ev_relax_params *p)
     r->cAb = calloc((size_t)nc + 1, sizeof(double));
     r->cPb = calloc((size_t)nc + 1, sizeof(double));
     r->cV = calloc((size_t)nc + 1, sizeof(double));
-    /* the closed-form energies (projected; symmetric prisms, fixed box) run on
+    /* the closed-form energies (projected; symmetric prisms) run on
      * displacements: their edge vectors then carry no round-off of the
      * absolute coordinates */
-    r->disp = p->model == EV_MODEL_PROJECTED || (!asym && !p->vae.general && !p->free_box);
+    r->disp = p->model == EV_MODEL_PROJECTED || (!asym && !p->vae.general);
     r->ref = calloc(nv2, sizeof(double));
     r->eref = calloc((size_t)2 * r->t->ne + 1, sizeof(double));
+    r->eref_s = calloc((size_t)2 * r->t->ne + 1, sizeof(double));
     if (!r->x || !r->work || !r->work_b || !r->g_pos || !r->g_basal || !r->cA || !r->cP || !r->cAb || !r->cPb ||
-        !r->cV || !r->ref || !r->eref) {
+        !r->cV || !r->ref || !r->eref || !r->eref_s) {
         ev_error_set(EV_ENOMEM, "out of memory");
         goto fail;
     }
@@ -297,6 +299,7 @@ void ev_relax_free(ev_relax *r)
     free(r->cV);
     free(r->ref);
     free(r->eref);
+    free(r->eref_s);
     if (r->rng) gsl_rng_free(r->rng);
     ev_prism_ws_free(r->ws);
     ev_sparse_free(r->K);
@@ -355,11 +358,12 @@ int ev_relax_set_control(ev_relax *r, int control, double value)
 
 /* Unknowns <-> state. With r->disp the position unknowns are displacements
  * u [nv][2] from the positions at pack time (r->ref), and the energy's edge
- * vectors are eref + (u_head - u_tail): a relaxed state is then resolved to
- * the round-off of u, not to that of the absolute coordinates (at 32 x 32
- * cells and kA = 100 the spacing of doubles near |r| ~ 30 alone gives max
- * forces ~1e-12, the projected model's default ftol). unpack() writes
- * r->ref + u rounded to double into the tissue. */
+ * vectors are eref + (u_head - u_tail) (free box: lambda times that): a
+ * relaxed state is then resolved to the round-off of u, not to that of the
+ * absolute coordinates (at 32 x 32 cells and kA = 100 the spacing of doubles
+ * near |r| ~ 30 alone gives max forces ~1e-12, the projected model's default
+ * ftol; at kV = 1e4 in the free box 1.2e-10 - 2.1e-10, above the 3D ftol).
+ * unpack() writes (lambda) (r->ref + u) rounded to double into the tissue. */
 static void pack(ev_relax *r)
 {
     const ev_tissue *t = r->t;
@@ -371,7 +375,7 @@ static void pack(ev_relax *r)
             r->eref[2 * e] = r->ws->edge[4 * (size_t)e];
             r->eref[2 * e + 1] = r->ws->edge[4 * (size_t)e + 1];
         }
-        r->ws->eref = r->eref;
+        r->ws->eref = r->p.model == EV_MODEL_VAE && r->p.free_box ? r->eref_s : r->eref;
         memset(r->x, 0, (size_t)t->nv * 2 * sizeof *r->x);
     } else {
         memcpy(r->x, t->pos, (size_t)t->nv * 2 * sizeof *r->x);
@@ -392,9 +396,9 @@ static void unpack(ev_relax *r, const double *x)
     size_t m = (size_t)t->nv * 2;
     const double lambda = r->p.model == EV_MODEL_VAE && r->p.free_box ? exp(x[r->is] / r->sq) : 1.0;
     if (r->disp) {
-        for (size_t i = 0; i < m; i++) t->pos[i] = r->ref[i] + x[i];
+        for (size_t i = 0; i < m; i++) t->pos[i] = lambda * (r->ref[i] + x[i]);
         r->ws->eref = NULL;
-    } else { /* 3D: asymmetric, SM I geometry or free box (the projected model is always disp) */
+    } else { /* 3D: asymmetric or SM I geometry (the projected model is always disp) */
         for (size_t i = 0; i < m; i++) {
             t->pos[i] = lambda * x[i];
             if (t->pos_basal) t->pos_basal[i] = lambda * x[r->ib + i];
@@ -425,11 +429,14 @@ static int fdf_vae(const double *x, double *f, double *g, void *params)
     double lambda = 1.0;
     const double *pos = x, *basal = asym ? x + r->ib : NULL;
     if (fb) {
+        /* scaled positions lambda x; with displacements, edges lambda (eref + du) */
         lambda = exp(x[r->is] / r->sq);
         for (size_t i = 0; i < m; i++) {
             r->work[i] = lambda * x[i];
             if (asym) r->work_b[i] = lambda * x[r->ib + i];
         }
+        if (r->disp)
+            for (size_t i = 0; i < (size_t)2 * t->ne; i++) r->eref_s[i] = lambda * r->eref[i];
         pos = r->work;
         basal = asym ? r->work_b : NULL;
         t->box[0] = lambda * r->ref_box[0];
@@ -473,11 +480,14 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
 int ev_relax_eval(ev_relax *r, const double *x, double *f, double *g, double *B, double *D)
 {
     const int proj = r->p.model == EV_MODEL_PROJECTED;
+    const double *eref = r->ws->eref; /* unpack() drops the displacements' edge reference */
+    if (r->disp) r->ws->eref = !proj && r->p.free_box ? r->eref_s : r->eref;
     int st = (proj ? fdf_projected : fdf_vae)(x, f, g, r);
     if (!st && B) {
-        if (!r->K) return ev_error_set(EV_EINVAL, "the relaxer has no Hessian (not the newton minimizer)");
-        st = (proj ? hess_projected : hess_vae)(x, r->K, B, D, r);
+        if (r->K) st = (proj ? hess_projected : hess_vae)(x, r->K, B, D, r);
+        else st = ev_error_set(EV_EINVAL, "the relaxer has no Hessian (not the newton minimizer)");
     }
+    r->ws->eref = eref;
     return st;
 }
 

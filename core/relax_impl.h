@@ -31,6 +31,7 @@ struct ev_relax {
     int disp;            /* positions are unknowns as displacements from ref (see pack) */
     double *ref;         /* [nv][2] disp: positions at the start of the relaxation */
     double *eref;        /* [ne][2] disp: their minimum-image edge vectors */
+    double *eref_s;      /* [ne][2] disp and free box: lambda eref, the reference of the scaled edges */
     int collapse_strikes;/* consecutive monitor checks with a collapsed side */
     double cur_control;  /* control value of the relaxed state held (NAN: the input tissue) */
     int depth;           /* cusps: 0 for the caller's relaxer, k for one made on k nested contractions */
