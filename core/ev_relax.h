@@ -179,8 +179,8 @@ const ev_tissue *ev_relax_tissue(const ev_relax *r);
 /* Energy of the current state: W (3D) or w (projected). */
 double ev_relax_energy(ev_relax *r);
 
-/* 1 if every one of the nc cells matches p0: ev_sweep_row_max_dev(row, nc)
- * <= threshold (the paper's compatibility; the analyzer's q* uses the same
+/* 1 if every one of the nc cells matches p0: ev_sweep_max_dev(row->cell_p,
+ * nc, row->p0) <= threshold (the paper's compatibility; the analyzer's q* uses the same
  * test). */
 int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row, int nc);
 

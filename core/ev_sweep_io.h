@@ -34,6 +34,18 @@ enum ev_sweep_status {
 };
 #define EV_SWEEP_STATUS_CODES "0 converged, 1 converged with collapsed sides, 2 critical, 3 capped"
 
+/* The status of a state that was not stopped as critical: capped unless
+ * converged, then with collapsed sides or not (also what files before 0.5.0,
+ * which lack /sweep/status, are read as). */
+static inline int ev_sweep_status_of(int converged, int collapsed_sides)
+{
+    return !converged ? EV_STATUS_CAPPED : collapsed_sides ? EV_STATUS_COLLAPSED : EV_STATUS_CONVERGED;
+}
+
+/* The compatibility criterion of the relaxer and the analyzer (the sweep
+ * file's attribute compatibility). */
+#define EV_SWEEP_COMPATIBILITY "max_k |p_k - p0| <= threshold"
+
 typedef struct ev_sweep_row {
     double control;     /* the swept value */
     double xi;          /* nominal aspect ratio (box area/N)^(3/2) (projected: the xi that set p0; NAN for p0 sweeps) */
@@ -80,10 +92,10 @@ void ev_sweep_free(ev_sweep *s); /* NULL is a no-op */
  * pointer is valid until the next append. */
 ev_sweep_row *ev_sweep_append(ev_sweep *s);
 
-/* max_k |cell_p[k] - p0| over the nc cells of row (NAN if any is NAN): the
+/* max_k |cell_p[k] - p0| over cell_p [nc] (NAN if any is NAN): the
  * compatibility measure of the relaxer and the analyzer (a state is
- * compatible when it is <= the threshold). */
-double ev_sweep_row_max_dev(const ev_sweep_row *row, int nc);
+ * compatible when it is <= the threshold, EV_SWEEP_COMPATIBILITY). */
+double ev_sweep_max_dev(const double *cell_p, int nc, double p0);
 
 /* Stable sort of the rows by direction * control (direction +1 or -1), so
  * that bisection rows fall between their neighbours in sweep order. */

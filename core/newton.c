@@ -401,14 +401,12 @@ int ev_newton_lowest_mode(ev_newton *w, ev_newton_hess hess, void *params, const
             break;
         }
     }
-    w->zcur = 0;
     if (!pd) {
         ev_error_clear();
         return EV_ENOCONV;
     }
     *lower = -mu;
     if (iters <= 0) return EV_OK;
-    w->zcur = 0;
     for (size_t i = 0; i < n; i++) v[i] = sin(0.7 * (double)i + 0.3) + 0.5 * cos(1.9 * (double)i);
     for (int it = 0; it < iters; it++) {
         project_translations(w, v);

@@ -581,7 +581,7 @@ int ev_relax_restore(ev_relax *r, const ev_sweep_row *row)
 
 int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row, int nc)
 {
-    return ev_sweep_row_max_dev(row, nc) <= p->threshold;
+    return ev_sweep_max_dev(row->cell_p, nc, row->p0) <= p->threshold;
 }
 
 /* Secant predictor: the state after ev_relax_set_control (the newer row b
@@ -634,6 +634,15 @@ int ev_relax_saddle_check(ev_relax *r)
     return lo < -EV_NEWTON_MU_FLOOR * sc * 1.5; /* the floor itself did not make it positive definite */
 }
 
+/* ev_relax_minimize with the iteration cap `cap` instead of params max_steps. */
+static int minimize_capped(ev_relax *r, long cap, int *conv, double *fmax, long *it, int *stalled)
+{
+    r->run_cap = cap;
+    int st = ev_relax_minimize(r, conv, fmax, it, stalled);
+    r->run_cap = 0;
+    return st;
+}
+
 /* Relax the current state with the critical budget (ev_relax.h "States at
  * the transition"): *status gets EV_STATUS_CRITICAL for a candidate (its
  * curvature in *curv), else the outcome of the whole relaxation. */
@@ -642,9 +651,7 @@ static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stal
     const long budget = r->p.critical_budget;
     const int probe = r->p.method == EV_MIN_NEWTON && budget > 0 && budget < r->p.max_steps;
     *curv = NAN;
-    r->run_cap = probe ? budget : 0;
-    int st = ev_relax_minimize(r, conv, fmax, it, stalled);
-    r->run_cap = 0;
+    int st = minimize_capped(r, probe ? budget : 0, conv, fmax, it, stalled);
     if (st) return st;
     if (probe && !*conv && !*stalled && *it >= budget) {
         double up, lo, sc;
@@ -656,13 +663,11 @@ static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stal
             return EV_OK;
         }
         long it2;
-        r->run_cap = r->p.max_steps - *it;
-        st = ev_relax_minimize(r, conv, fmax, &it2, stalled);
-        r->run_cap = 0;
+        st = minimize_capped(r, r->p.max_steps - *it, conv, fmax, &it2, stalled);
         *it += it2;
         if (st) return st;
     }
-    *status = !*conv ? EV_STATUS_CAPPED : r->ncollapsed ? EV_STATUS_COLLAPSED : EV_STATUS_CONVERGED;
+    *status = ev_sweep_status_of(*conv, r->ncollapsed);
     return EV_OK;
 }
 
@@ -732,12 +737,9 @@ static int settle_candidates(ev_relax *r, int control, ev_sweep *out, int base, 
         double fmax;
         long it;
         if ((st = ev_relax_restore(r, row)) || (st = ev_relax_set_control(r, control, row->control))) return st;
-        r->run_cap = r->p.max_steps - row->iterations;
-        st = ev_relax_minimize(r, &conv, &fmax, &it, &stalled);
-        r->run_cap = 0;
-        if (st) return st;
-        const int status = !conv ? EV_STATUS_CAPPED : r->ncollapsed ? EV_STATUS_COLLAPSED : EV_STATUS_CONVERGED;
-        if ((st = record(r, control, row->control, row, conv, fmax, row->iterations + it, status, row->lowest_curvature)))
+        if ((st = minimize_capped(r, r->p.max_steps - row->iterations, &conv, &fmax, &it, &stalled))) return st;
+        if ((st = record(r, control, row->control, row, conv, fmax, row->iterations + it,
+                         ev_sweep_status_of(conv, r->ncollapsed), row->lowest_curvature)))
             return st;
         if (report) report(ctx, row, stalled, ++*done, total);
     }

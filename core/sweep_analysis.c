@@ -3,6 +3,7 @@
 
 #include "ev_error.h"
 #include "ev_h5.h"
+#include "ev_sweep_io.h"
 #include "ev_theory.h"
 #include "ev_tissue_io.h"
 #include "ev_tissue_stats.h"
@@ -164,7 +165,7 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
             goto fail;
         }
         for (int i = 0; i < n; i++)
-            d->status[i] = !d->converged[i] ? 3 : d->collapsed_sides && d->collapsed_sides[i] ? 1 : 0;
+            d->status[i] = ev_sweep_status_of(d->converged[i], d->collapsed_sides && d->collapsed_sides[i]);
     }
     for (int i = 0; i < n; i++)
         if ((d->status[i] <= 1) != (d->converged[i] == 1)) {
@@ -246,13 +247,7 @@ void ev_sweep_analysis_result_free(ev_sweep_analysis_result *r)
 
 static double row_dev_max(const ev_sweep_analysis_data *d, int i)
 {
-    double m = 0;
-    const double *p = d->cell_p + (size_t)i * d->nc;
-    for (int k = 0; k < d->nc; k++) {
-        double v = fabs(p[k] - d->p0[i]);
-        if (!(v <= m)) m = v; /* NAN propagates */
-    }
-    return m;
+    return ev_sweep_max_dev(d->cell_p + (size_t)i * d->nc, d->nc, d->p0[i]);
 }
 
 /* Row indices of converged rows sorted by key (stable: ties keep file order). */
@@ -322,8 +317,8 @@ done:
 
 int ev_sweep_analysis_check(const ev_sweep_analysis_data *d, double thr)
 {
-    if (d->compatibility[0] && strcmp(d->compatibility, "max_k |p_k - p0| <= threshold") != 0)
-        return ev_error_set(EV_EFORMAT, "the sweep was classified by '%s', not by max_k |p_k - p0| <= threshold",
+    if (d->compatibility[0] && strcmp(d->compatibility, EV_SWEEP_COMPATIBILITY) != 0)
+        return ev_error_set(EV_EFORMAT, "the sweep was classified by '%s', not by " EV_SWEEP_COMPATIBILITY,
                             d->compatibility);
     if (d->compatibility[0] && d->refine > 0 && isfinite(d->threshold) && d->threshold != thr)
         return ev_error_set(EV_EFORMAT, "its --refine brackets were made with threshold %g; analyse it with --threshold %g "
@@ -363,8 +358,8 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
         if (!d->converged[i]) {
             r->cls[i] = r->all_match[i] = -1;
             r->n_unconverged++;
-            r->n_critical += d->status[i] == 2;
-            r->n_capped += d->status[i] == 3;
+            r->n_critical += d->status[i] == EV_STATUS_CRITICAL;
+            r->n_capped += d->status[i] == EV_STATUS_CAPPED;
             continue;
         }
         if (d->collapsed_sides && d->collapsed_sides[i]) r->n_collapsed++;

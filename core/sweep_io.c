@@ -43,11 +43,11 @@ void ev_sweep_free(ev_sweep *s)
     free(s);
 }
 
-double ev_sweep_row_max_dev(const ev_sweep_row *row, int nc)
+double ev_sweep_max_dev(const double *cell_p, int nc, double p0)
 {
     double m = 0.0;
     for (int k = 0; k < nc; k++) {
-        double v = fabs(row->cell_p[k] - row->p0);
+        double v = fabs(cell_p[k] - p0);
         if (!(v <= m)) m = v; /* NAN propagates */
     }
     return m;
@@ -272,49 +272,43 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
     }
     free(col);
     col = NULL;
-    const char *inames[4] = {"sweep/converged", "sweep/refined", "sweep/iterations", "sweep/collapsed_sides"};
-    for (int k = 0; k < 4; k++) {
-        if (k == 3 && !ev_h5_exists(file, inames[k])) break; /* files before 0.4.0: none recorded */
-        if ((st = ev_h5_read_int64(file, inames[k], 1, dims, &ic))) goto fail;
-        if (dims[0] != n) {
-            st = ev_error_set(EV_EFORMAT, "%s has %llu rows, expected %llu", inames[k], (unsigned long long)dims[0],
-                              (unsigned long long)n);
-            goto fail;
-        }
-        for (hsize_t i = 0; i < n; i++) {
-            if (k == 0) s->rows[i].converged = (int)ic[i];
-            else if (k == 1) s->rows[i].refined = (int)ic[i];
-            else if (k == 2) s->rows[i].iterations = (long)ic[i];
-            else s->rows[i].collapsed_sides = (int)ic[i];
-        }
-        free(ic);
-        ic = NULL;
-    }
-    /* the outcome codes (files before 0.5.0 lack them: derived from converged and collapsed_sides) */
-    const char *onames[2] = {"sweep/status", "sweep/saddle"};
-    for (int k = 0; k < 2; k++) {
-        if (!ev_h5_exists(file, onames[k])) {
-            for (hsize_t i = 0; i < n && k == 0; i++)
-                s->rows[i].status = !s->rows[i].converged       ? EV_STATUS_CAPPED
-                                    : s->rows[i].collapsed_sides ? EV_STATUS_COLLAPSED
-                                                                 : EV_STATUS_CONVERGED;
+    /* integer datasets; the last three are optional: collapsed_sides (before 0.4.0: 0), status (before 0.5.0:
+     * derived from converged and collapsed_sides), saddle (before 0.5.0: -1, not checked); status and saddle
+     * are range-checked */
+    static const struct {
+        const char *name;
+        int optional;
+        int64_t lo, hi;
+    } ints[6] = {{"sweep/converged", 0, INT64_MIN, INT64_MAX},     {"sweep/refined", 0, INT64_MIN, INT64_MAX},
+                 {"sweep/iterations", 0, INT64_MIN, INT64_MAX},    {"sweep/collapsed_sides", 1, INT64_MIN, INT64_MAX},
+                 {"sweep/status", 1, EV_STATUS_CONVERGED, EV_STATUS_CAPPED}, {"sweep/saddle", 1, -1, 1}};
+    for (int k = 0; k < 6; k++) {
+        if (ints[k].optional && !ev_h5_exists(file, ints[k].name)) {
+            for (hsize_t i = 0; i < n && k == 4; i++)
+                s->rows[i].status = ev_sweep_status_of(s->rows[i].converged, s->rows[i].collapsed_sides);
             continue;
         }
-        if ((st = ev_h5_read_int64(file, onames[k], 1, dims, &ic))) goto fail;
+        if ((st = ev_h5_read_int64(file, ints[k].name, 1, dims, &ic))) goto fail;
         if (dims[0] != n) {
-            st = ev_error_set(EV_EFORMAT, "%s has %llu rows, expected %llu", onames[k], (unsigned long long)dims[0],
+            st = ev_error_set(EV_EFORMAT, "%s has %llu rows, expected %llu", ints[k].name, (unsigned long long)dims[0],
                               (unsigned long long)n);
             goto fail;
         }
         for (hsize_t i = 0; i < n; i++) {
-            const int64_t v = ic[i], lo = k == 0 ? EV_STATUS_CONVERGED : -1, hi = k == 0 ? EV_STATUS_CAPPED : 1;
-            if (v < lo || v > hi) {
-                st = ev_error_set(EV_EFORMAT, "%s row %llu is %lld, expected %lld to %lld", onames[k],
-                                  (unsigned long long)i, (long long)v, (long long)lo, (long long)hi);
+            const int64_t v = ic[i];
+            if (v < ints[k].lo || v > ints[k].hi) {
+                st = ev_error_set(EV_EFORMAT, "%s row %llu is %lld, expected %lld to %lld", ints[k].name,
+                                  (unsigned long long)i, (long long)v, (long long)ints[k].lo, (long long)ints[k].hi);
                 goto fail;
             }
-            if (k == 0) s->rows[i].status = (int)v;
-            else s->rows[i].saddle = (int)v;
+            switch (k) {
+            case 0: s->rows[i].converged = (int)v; break;
+            case 1: s->rows[i].refined = (int)v; break;
+            case 2: s->rows[i].iterations = (long)v; break;
+            case 3: s->rows[i].collapsed_sides = (int)v; break;
+            case 4: s->rows[i].status = (int)v; break;
+            default: s->rows[i].saddle = (int)v;
+            }
         }
         free(ic);
         ic = NULL;

@@ -420,7 +420,7 @@ int main(int argc, char **argv)
     }
     AD("refine", refine);
     AD("threshold", threshold);
-    AS("compatibility", "max_k |p_k - p0| <= threshold");
+    AS("compatibility", EV_SWEEP_COMPATIBILITY);
     AS("topology", cusps_on ? "fixed (no T1 transitions; a side may end at zero length, a vertex of degree 4)"
                             : "fixed (no T1 transitions)");
     AI("t1_transitions", 0);
