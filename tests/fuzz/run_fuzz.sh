@@ -16,7 +16,7 @@ flags="-g -O1 -std=c11 -D_POSIX_C_SOURCE=200809L -fsanitize=fuzzer,address,undef
 ver=$(sed -n "s/^ *version *: *'\([^']*\)'.*/\1/p" "$src/meson.build" | head -1)
 sed "s/@VERSION@/$ver/" "$src/core/ev_version.h.in" > "$out/ev_version.h"
 inc="-I$out -I$src/core $(pkg-config --cflags gsl hdf5 2>/dev/null || true)"
-libs="$(pkg-config --libs gsl fftw3 hdf5) -lhdf5_serial_hl -lm"
+libs="$(pkg-config --libs gsl fftw3 hdf5) -lhdf5_serial_hl -lmetis -lm"
 core=$(ls "$src"/core/*.c)
 status=0
 for h in fuzz_tissue_arrays fuzz_tissue_image; do
