@@ -10,7 +10,8 @@
 name: paper
 bin: build
 results: results/paper
-figures: figures
+figures: figures/paper          # PNG + PDF (docs/img/paper/ keeps the PNGs)
+values: figures/values-paper.md
 python: /usr/bin/python3
 rerun_on_tool_change: false   # a rebuilt tool does not redo hours of sweeps (use --forcerun / delete files)
 

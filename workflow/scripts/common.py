@@ -174,7 +174,7 @@ def window_points(sweeps):
                     "xi_minus_err": a.get("xi_minus_err", np.nan) if n else np.nan,
                     "xi_plus": a.get("xi_plus_est", np.nan) if n else np.nan,
                     "xi_plus_err": a.get("xi_plus_err", np.nan) if n else np.nan,
-                    "n_unconverged": a.get("n_unconverged", 0)})
+                    "n_critical": a.get("n_critical", 0), "n_capped": a.get("n_capped", 0)})
     return pts
 
 
