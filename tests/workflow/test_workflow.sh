@@ -47,6 +47,18 @@ assert q6 - 1e-9 <= qmin <= qstar <= 4.3, (qmin, qstar)
 o = np.argsort(p0)
 assert np.all(dev[o][p0[o] >= qstar] < 1e-6) and np.all(dev[o][p0[o] < qstar - 1e-9][:1] > 1e-6)
 PY
+# scripts/sweep-status.py counts the sweep's states by status, as /sweep/status has them
+/usr/bin/python3 "$SRC/scripts/sweep-status.py" results/tiny > status.md || { cat status.md; echo "FAIL: sweep-status.py"; exit 1; }
+/usr/bin/python3 - status.md results/tiny/p0/d0.437.h5 <<'PY'
+import sys, h5py, numpy as np
+rows = {l.split("|")[1].strip(): [int(x) for x in l.split("|")[2:8]] for l in open(sys.argv[1])
+        if l.startswith("| p0 ") or l.startswith("| all ")}
+with h5py.File(sys.argv[2], "r") as f:
+    st = f["sweep/status"][()]
+want = [1, st.size] + [int(np.sum(st == c)) for c in range(4)]
+assert rows.get("p0") == want, (rows, want)
+assert rows["all"][1] >= st.size, rows
+PY
 # incremental: nothing to redo
 run -n "$fig.png" > dry.log 2>&1 || { cat dry.log; exit 1; }
 grep -q "Nothing to be done" dry.log || { cat dry.log; echo "FAIL: a re-run would redo work"; exit 1; }

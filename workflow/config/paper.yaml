@@ -1,8 +1,8 @@
 # epivae workflow, "paper" configuration: 1024 cells (32 x 32), the paper's preparation protocol
 # (SM II: melt 1000 at sigma = 0.5, quench at the preset's rate, relax 1000), p0 resolution 1e-3
 # refined to 1e-5, xi resolution 0.02 refined to 1e-4, the default force tolerances (1e-12
-# projected, 1e-10 3D). Expect many CPU hours (docs/workflow.md gives what was measured); run it on
-# a cluster:
+# projected, 1e-10 3D). On 2 cores it runs in about 20 minutes (docs/workflow.md gives what was
+# measured); locally or on a cluster:
 #
 #   snakemake -s workflow/Snakefile --configfile workflow/config/paper.yaml --profile workflow/profiles/slurm
 #   snakemake -s workflow/Snakefile --configfile workflow/config/paper.yaml --cores 2     # locally
@@ -69,7 +69,7 @@ meanfield:
 figS3: {tissue: d0.437, xi: 0.93, S0_compatible: 6.0, S0_incompatible: 5.6}
 figS4: {tissue: hex, S0: 5.85, gamma: 0, xi_sweep: "0.3:2.3:101",
         panels: [{kh: 1, h0: 1.25}, {kh: 0, h0: 1.0}, {kh: 1, h0: 0.9}]}
-figS5: {tissue: d0.437, xi: 0.93, S0: 6.0, gamma: 0, kP: 1.0, L0: "3.4:4.2:41"}   # L0 >= 4.25 did not converge (quick)
+figS5: {tissue: d0.437, xi: 0.93, S0: 6.0, gamma: 0, kP: 1.0, L0: "3.4:4.2:41"}   # L0 >= 4.25: docs/workflow.md, Known problems
 
 xdmf: {every: 2}
 
