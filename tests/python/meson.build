@@ -1,0 +1,15 @@
+# The Python package (python/epivae) and tools/epivae-import, checked against the C tools.
+python_cases = {
+  'python-roundtrip' : 'roundtrip',
+  'python-tyssue' : 'tyssue',
+  'python-cellgpu' : 'cellgpu',
+  'python-read' : 'read',
+  'python-import-text' : 'text',
+  'python-install' : 'install',
+}
+foreach name, case : python_cases
+  test(name, find_program('/usr/bin/python3'),
+    args : [files('test_python.py'), case],
+    env : test_env, suite : 'python', timeout : 300,
+    depends : [epivae_analyze, relax3d_exe, epivae_generate])
+endforeach

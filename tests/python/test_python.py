@@ -1,0 +1,373 @@
+"""Tests of python/epivae and tools/epivae-import against the C tools.
+
+usage: test_python.py CASE   (roundtrip | tyssue | cellgpu | read | text | install)
+Environment: EPIVAE_BUILD (build folder), EPIVAE_SOURCE (source tree). Exit 77 = skipped.
+"""
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import warnings
+
+try:
+    import h5py  # noqa: F401
+    import numpy as np
+except ImportError:
+    print("h5py or numpy missing: skipped")
+    sys.exit(77)
+
+SRC = os.environ["EPIVAE_SOURCE"]
+BUILD = os.environ["EPIVAE_BUILD"]
+sys.path.insert(0, os.path.join(SRC, "python"))
+import epivae  # noqa: E402
+
+ANALYZE = os.path.join(BUILD, "analysis", "epivae-analyze")
+RELAX = os.path.join(BUILD, "relax3d", "epivae-relax3d")
+IMPORT = os.path.join(SRC, "tools", "epivae-import")
+
+
+def skip(msg):
+    print(msg + ": skipped")
+    sys.exit(77)
+
+
+def run(*cmd, ok=True):
+    r = subprocess.run([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if ok and r.returncode != 0:
+        raise AssertionError("%s failed (%d): %s" % (" ".join(map(str, cmd)), r.returncode, r.stderr))
+    return r
+
+
+def epivae_import(*args, ok=True):
+    return run(sys.executable, IMPORT, *args, "--analyze", ANALYZE, ok=ok)
+
+
+def hexagons(nx, ny, jitter=0.0, seed=1):
+    """A periodic honeycomb of nx x ny unit-area cells (ny even): box, positions, CCW cells."""
+    a = np.sqrt(2 / np.sqrt(3))
+    box = np.array([nx * a, ny * a * np.sqrt(3) / 2])
+    r = a / np.sqrt(3)
+    index, pos, cells = {}, [], []
+    for j in range(ny):
+        for i in range(nx):
+            cx, cy = (i + 0.5 * (j % 2)) * a, j * a * np.sqrt(3) / 2
+            cell = []
+            for k in range(6):
+                t = np.pi / 6 + k * np.pi / 3
+                p = np.mod([cx + r * np.cos(t), cy + r * np.sin(t)], box)
+                key = tuple(int(round(v * 1e6)) % int(round(n * 1e6)) for v, n in zip(p, box))
+                if key not in index:
+                    index[key] = len(pos)
+                    pos.append(p)
+                cell.append(index[key])
+            cells.append(np.array(cell))
+    pos = np.array(pos)
+    pos += jitter * np.random.default_rng(seed).uniform(-1, 1, pos.shape)
+    return box, np.mod(pos, box), cells
+
+
+def cells_equal(a, b):
+    return len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+def same_cycle(a, b):
+    """The same cell, whatever vertex it starts from."""
+    a, b = list(a), list(b)
+    if len(a) != len(b) or b[0] not in a:
+        return False
+    k = a.index(b[0])
+    return a[k:] + a[:k] == b
+
+
+def case_roundtrip(tmp):
+    box, pos, cells = hexagons(6, 6, jitter=0.05)
+    path = os.path.join(tmp, "t.h5")
+    epivae.write_tissue(path, box, pos, cells, height=0.8, attrs={"label": "roundtrip", "n": 7, "x": 0.25})
+    assert not [f for f in os.listdir(tmp) if f.startswith(".")], "temporary file left"
+    # the C tools read it: the analyzer, and the relaxer (its /input holds the tissue as read)
+    r = run(ANALYZE, path)
+    assert "nc: 36" in r.stdout, r.stdout
+    sweep = os.path.join(tmp, "s.h5")
+    run(RELAX, path, "--model", "projected", "--p0-sweep", "3.8:3.8:1", "--quiet", "-o", sweep)
+    t = epivae.read_tissue(path)
+    assert np.array_equal(t.box, box) and np.array_equal(t.positions, pos) and cells_equal(t.cells, cells)
+    assert t.height == 0.8 and t.attrs["label"] == "roundtrip" and t.attrs["n"] == 7 and t.attrs["x"] == 0.25
+    assert t.attrs["schema"] == "epivae-tissue" and t.attrs["schema_version"] == 1
+    assert t.attrs["producer"] == "epivae-python " + os.environ.get("EPIVAE_VERSION", epivae.__version__)
+    s = epivae.read_sweep(sweep)
+    assert np.array_equal(s.input.positions, pos) and cells_equal(s.input.cells, cells)
+    # a tissue written back from read_tissue has the same datasets
+    path2 = os.path.join(tmp, "t2.h5")
+    epivae.write_tissue(path2, t.box, t.positions, t.cells, height=t.height)
+    u = epivae.read_tissue(path2)
+    assert np.array_equal(u.positions, t.positions) and cells_equal(u.cells, t.cells)
+    # refused before writing: a clockwise cell, a missing cell; nothing is left under the name
+    bad = os.path.join(tmp, "bad.h5")
+    for cs in ([c[::-1] for c in cells], cells[1:]):
+        try:
+            epivae.write_tissue(bad, box, pos, cs)
+        except epivae.FormatError as e:
+            print("refused:", e)
+        else:
+            raise AssertionError("write_tissue accepted a bad tissue")
+        assert not os.path.exists(bad)
+    # a file of the wrong schema is refused by read_tissue with its name
+    try:
+        epivae.read_tissue(sweep)
+    except epivae.FormatError as e:
+        assert sweep in str(e) and "epivae-sweep" in str(e), e
+    else:
+        raise AssertionError("read_tissue accepted a sweep")
+
+
+def write_tyssue_store(path, box, pos, cells, lower, settings=True):
+    """A tyssue Sheet datastore as tyssue's save_datasets writes it (vert, edge, face tables)."""
+    import pandas as pd
+    rng = np.random.default_rng(3)
+    labels = 10 + 2 * np.arange(len(pos))  # vertex labels that are not row numbers
+    xy = pos + lower
+    # tyssue keeps vertices inside (lower, upper]: shift those at the lower bound
+    vert = pd.DataFrame({"x": xy[:, 0], "y": xy[:, 1], "is_active": 1}, index=pd.Index(labels, name="vert"))
+    rows = []
+    for f, c in enumerate(cells):
+        for s, t in zip(c, np.roll(c, -1)):
+            d = epivae.topology.min_image(pos[t] - pos[s], box)
+            rows.append((f, labels[s], labels[t], d[0], d[1]))
+    rows = [rows[k] for k in rng.permutation(len(rows))]
+    edge = pd.DataFrame(rows, columns=["face", "srce", "trgt", "dx", "dy"])
+    edge["length"] = np.hypot(edge.dx, edge.dy)
+    edge.index.name = "edge"
+    face = pd.DataFrame({"x": 0.0, "y": 0.0, "is_alive": 1, "num_sides": [len(c) for c in cells]},
+                        index=pd.Index(np.arange(len(cells)), name="face"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pd.HDFStore(path, "w") as store:
+            store.put("vert", vert)
+            store.put("edge", edge)
+            store.put("face", face)
+            if settings:
+                b = {"x": [lower[0], lower[0] + box[0]], "y": [lower[1], lower[1] + box[1]]}
+                store.put("settings", pd.Series({"geometry": "planar", "boundaries": b}))
+
+
+def case_tyssue(tmp):
+    try:
+        import pandas  # noqa: F401
+        import tables  # noqa: F401
+    except ImportError:
+        skip("pandas or PyTables (python3-pandas, python3-tables) missing")
+    box, pos, cells = hexagons(6, 6, jitter=0.05, seed=4)
+    lower = np.array([-0.3, 0.7])
+    for settings in (True, False):
+        store = os.path.join(tmp, "sheet%d.hf5" % settings)
+        write_tyssue_store(store, box, pos, cells, lower, settings=settings)
+        out = os.path.join(tmp, "imported%d.h5" % settings)
+        epivae_import(store, "-o", out)
+        t = epivae.read_tissue(out)
+        assert np.allclose(t.box, box, rtol=0, atol=1e-12), (t.box, box)
+        assert len(t.cells) == len(cells) and t.attrs["source"] == "tyssue"
+        shift = epivae.topology.min_image(t.positions - pos, box)
+        assert np.abs(shift - shift[0]).max() < 1e-9, "positions differ by more than a translation"
+        assert all(same_cycle(a, b) for a, b in zip(t.cells, cells)), "cells differ"
+    # end to end: relax the imported tissue in a p0 sweep and analyze it
+    sweep, ana = os.path.join(tmp, "sweep.h5"), os.path.join(tmp, "ana.h5")
+    run(RELAX, out, "--model", "projected", "--p0-sweep", "3.7:3.9:3", "--quiet", "-o", sweep)
+    run(ANALYZE, sweep, "-o", ana)
+    s = epivae.read_sweep(sweep)
+    assert s["p0"].shape == (3,) and np.allclose(s["p0"], [3.7, 3.8, 3.9]), s["p0"]
+    assert s["position"].shape == (3, len(pos), 2) and s["cell_p"].shape == (3, len(cells))
+    assert s.status_codes[0] == "converged" and s.status_codes[3] == "capped", s.status_codes
+    assert s.attrs["model"] == "projected" and s.attrs["control"] == "p0"
+    a = epivae.read_analysis(ana)
+    f0 = a["files"][0]
+    assert a["attrs"]["schema"] == "epivae-analysis" and f0["attrs"]["n_rows"] == 3, f0["attrs"]
+    assert np.allclose(f0["tables"]["steps"]["p0"], s["p0"])
+    assert list(a["table"]["files"]["schema"]) == ["epivae-sweep"], a["table"]["files"]["schema"]
+    # bad input: a face whose edges do not close
+    import pandas as pd
+    broken = os.path.join(tmp, "broken.hf5")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pd.HDFStore(os.path.join(tmp, "sheet1.hf5"), "r") as st, pd.HDFStore(broken, "w") as out_st:
+            out_st.put("vert", st["vert"])
+            out_st.put("edge", st["edge"].iloc[1:])
+            out_st.put("face", st["face"])
+            out_st.put("settings", st["settings"])
+    expect_refused(tmp, broken, "loop")
+
+
+def expect_refused(tmp, src, words, *extra):
+    out = os.path.join(tmp, "refused.h5")
+    r = epivae_import(src, "-o", out, *extra, ok=False)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 1, (r.returncode, r.stderr)
+    assert len(lines) == 1 and src in lines[0] and words in lines[0], r.stderr
+    assert not os.path.exists(out) and not [f for f in os.listdir(tmp) if f.startswith(".")], "output left"
+    print("refused:", lines[0])
+
+
+def cellgpu_arrays(box, pos, cells):
+    """A cellGPU vertex-model record: positions, 3 vertex and 3 cell neighbours per vertex."""
+    nv = len(pos)
+    vcn = [[] for _ in range(nv)]
+    vn = [set() for _ in range(nv)]
+    for c, cell in enumerate(cells):
+        for s, t in zip(cell, np.roll(cell, -1)):
+            vcn[s].append(c)
+            vn[s].add(t)
+            vn[t].add(s)
+    assert all(len(x) == 3 for x in vcn) and all(len(x) == 3 for x in vn)
+    return np.ravel(pos), np.ravel([sorted(x, reverse=True) for x in vn]), np.ravel(vcn)
+
+
+def write_netcdf_classic(path, variables, nrec):
+    """A classic (CDF-1) netCDF file: variables {name: (nc_type, [dim sizes], record rows)}."""
+    dims, var_dims = [("rec", 0)], []
+    for name, (t, shape, _) in variables.items():
+        ids = [0]
+        for n in shape:
+            dims.append(("%s_%d" % (name, len(dims)), n))
+            ids.append(len(dims) - 1)
+        var_dims.append(ids)
+
+    def nm(s):
+        b = s.encode()
+        return struct.pack(">i", len(b)) + b + b"\0" * (-len(b) % 4)
+
+    fmt = {4: ">i4", 6: ">f8"}
+    vsizes = [int(np.prod(v[1])) * np.dtype(fmt[v[0]]).itemsize for v in variables.values()]
+    head = b"CDF\x01" + struct.pack(">i", nrec) + struct.pack(">ii", 0x0A, len(dims))
+    head += b"".join(nm(n) + struct.pack(">i", s) for n, s in dims) + struct.pack(">ii", 0, 0)
+    body_vars = lambda begins: struct.pack(">ii", 0x0B, len(variables)) + b"".join(
+        nm(n) + struct.pack(">i", len(ids)) + b"".join(struct.pack(">i", i) for i in ids)
+        + struct.pack(">ii", 0, 0) + struct.pack(">iii", v[0], vs, b)
+        for (n, v), ids, vs, b in zip(variables.items(), var_dims, vsizes, begins))
+    start = len(head) + len(body_vars([0] * len(variables)))
+    begins = list(np.cumsum([start] + vsizes[:-1]))
+    data = b"".join(np.asarray(v[2][r], fmt[v[0]]).tobytes() for r in range(nrec) for v in variables.values())
+    with open(path, "wb") as fh:
+        fh.write(head + body_vars(begins) + data)
+
+
+def case_cellgpu(tmp):
+    box, pos, cells = hexagons(6, 6, jitter=0.04, seed=5)
+    p, vn, vcn = cellgpu_arrays(box, pos, cells)
+    nv, nc = len(pos), len(cells)
+    # the HDF5 layout of src/databases/simpleVertexDatabase.cpp: two records, the second taken
+    h5 = os.path.join(tmp, "state.h5")
+    with h5py.File(h5, "w") as f:
+        f["time"] = [[0.0], [5.0]]
+        f["boxMatrix"] = [[1.0, 0, 0, 1.0], [box[0], 0, 0, box[1]]]
+        f["cellType"] = np.zeros((2, nc), np.int32)
+        f["vertexPosition"] = np.vstack([np.zeros_like(p), p])
+        f["cellPosition"] = np.zeros((2, 2 * nc))
+        f["vertexVertexNeighbors"] = np.vstack([vn, vn]).astype(float)
+        f["vertexCellNeighbors"] = np.vstack([vcn, vcn]).astype(float)
+    # the classic netCDF layout of src/databases/DatabaseNetCDFAVM.cpp, one record
+    nc_path = os.path.join(tmp, "state.nc")
+    write_netcdf_classic(nc_path, {"pos": (6, [2 * nv], [p]), "Vneighs": (4, [3 * nv], [vn]),
+                                   "VertexCellNeighbors": (4, [3 * nv], [vcn]),
+                                   "BoxMatrix": (6, [4], [[box[0], 0, 0, box[1]]]), "time": (6, [1], [[2.0]])}, 1)
+    for src in (h5, nc_path):
+        out = os.path.join(tmp, os.path.basename(src) + ".epivae.h5")
+        epivae_import(src, "-o", out)
+        t = epivae.read_tissue(out)
+        assert np.allclose(t.box, box) and np.allclose(t.positions, pos)
+        assert all(same_cycle(a, b) for a, b in zip(t.cells, cells)), "cells differ"
+        assert t.attrs["source"] == "cellGPU", t.attrs
+    assert epivae.read_tissue(os.path.join(tmp, "state.h5.epivae.h5")).attrs["source_time"] == 5.0
+    # record 0 is a unit box with every vertex at the origin: refused
+    expect_refused(tmp, h5, "", "--record", "0")
+    # a sheared box is refused with a clear message
+    with h5py.File(h5, "r+") as f:
+        f["boxMatrix"][1, 1] = 0.5
+    expect_refused(tmp, h5, "sheared box")
+
+
+def case_read(tmp):
+    data = os.path.join(SRC, "data", "tissue_d0.437.h5")
+    t = epivae.read_tissue(data)
+    assert t.positions.shape == (2048, 2) and len(t.cells) == 1024 and t.height is None
+    assert np.allclose(t.box, [34.386, 29.779], atol=1e-3) and t.attrs["schema"] == "epivae-tissue"
+    epivae.check_cells(t.box, t.positions, t.cells)  # the C reader's checks hold
+    hist = getattr(t, "history", {})
+    assert hist, "no /history read"
+    r = run(ANALYZE, data)
+    d = float([ln.split()[1] for ln in r.stdout.splitlines() if ln.startswith("d:")][0])
+    assert abs(d - t.attrs["d"]) < 1e-9, (d, t.attrs["d"])
+    # a small sweep: the 4 x 4 lattice of the generator, 3 rows
+    tissue, sweep = os.path.join(tmp, "hex.h5"), os.path.join(tmp, "sweep.h5")
+    run(os.path.join(BUILD, "generator", "epivae-generate"), "--preset", "hex", "--nx", "4", "--ny", "4",
+        "--quiet", "-o", tissue)
+    run(RELAX, tissue, "--model", "projected", "--p0-sweep", "3.6:4.0:3", "--quiet", "-o", sweep)
+    s = epivae.read_sweep(sweep)
+    n = len(s["control"])
+    assert n == 3 and s["box"].shape == (3, 2) and s["status"].dtype.kind == "i"
+    assert set(s.status_codes) == {0, 1, 2, 3}
+    assert s.attrs["schema"] == "epivae-sweep" and s.attrs["n_cells"] == 16 and len(s.input.cells) == 16
+    assert np.all((s["converged"] == 1) == np.isin(s["status"], [0, 1]))
+
+
+def case_text(tmp):
+    box, pos, cells = hexagons(4, 4, jitter=0.03, seed=6)
+    txt = os.path.join(tmp, "t.txt")
+    # some cells clockwise: the importer orients them
+    epivae.write_text(txt, box, pos, [c[::-1] if k % 3 == 0 else c for k, c in enumerate(cells)], height=1.2)
+    with open(txt) as fh:
+        body = fh.read()
+    with open(txt, "w") as fh:
+        fh.write("# a tissue in the text format\n" + body.replace("\ncells", "\n\n# the cells\ncells"))
+    out = os.path.join(tmp, "t.h5")
+    epivae_import(txt, "-o", out)
+    t = epivae.read_tissue(out)
+    assert np.array_equal(t.positions, pos) and cells_equal(t.cells, cells) and t.height == 1.2
+    bads = {"short.txt": (body.rsplit("\n", 3)[0] + "\n", "ends after"),
+            "range.txt": (body.replace("vertices %d" % len(pos), "vertices %d" % (len(pos) - 1))
+                          .replace("\n%.17g %.17g\ncells" % tuple(pos[-1]), "\ncells"), "out of range"),
+            "word.txt": ("box 1 1\nvertexes 3\n", "unknown keyword"),
+            "torus.txt": (body.rsplit("\n", 2)[0].replace("cells %d" % len(cells), "cells %d" % (len(cells) - 1))
+                          + "\n", "")}
+    for name, (text, words) in bads.items():
+        p = os.path.join(tmp, name)
+        with open(p, "w") as fh:
+            fh.write(text)
+        expect_refused(tmp, p, words)
+    r = epivae_import(txt, ok=False)
+    assert r.returncode == 2 and r.stderr.startswith("epivae-import: "), r.stderr
+    r = run(sys.executable, IMPORT, "--help")
+    assert "usage: epivae-import" in r.stdout
+
+
+def case_install(tmp):
+    """pip install --no-build-isolation into a venv with the system packages, offline."""
+    venv = os.path.join(tmp, "venv")
+    r = run(sys.executable, "-m", "venv", "--system-site-packages", venv, ok=False)
+    if r.returncode != 0 or not os.path.exists(os.path.join(venv, "bin", "pip")):
+        skip("python3 -m venv does not work here (python3-venv missing?)")
+    work = os.path.join(tmp, "src")
+    shutil.copytree(os.path.join(SRC, "python"), work, ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
+    env = dict(os.environ, PIP_NO_INDEX="1", PIP_DISABLE_PIP_VERSION_CHECK="1")
+    r = subprocess.run([os.path.join(venv, "bin", "pip"), "install", "-q", "--no-build-isolation", work],
+                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    assert r.returncode == 0, r.stdout
+    code = ("import epivae, sys; t = epivae.read_tissue(sys.argv[1]); "
+            "assert len(t.cells) == 1024; print(epivae.__file__)")
+    r = subprocess.run([os.path.join(venv, "bin", "python"), "-c", code, os.path.join(SRC, "data", "tissue_hex.h5")],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp)
+    assert r.returncode == 0 and r.stdout.startswith(venv), (r.stdout, r.stderr)
+
+
+def main():
+    case = sys.argv[1]
+    tmp = tempfile.mkdtemp(prefix="epivae-py.")
+    try:
+        globals()["case_" + case](tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    print("%s: ok" % case)
+
+
+if __name__ == "__main__":
+    main()
