@@ -17,4 +17,7 @@ p = d["preferred-citation"]
 assert p["title"].startswith("Reentrant Rigidity Transition"), p["title"]
 assert [a["family-names"] for a in p["authors"]] == ["Sarkar", "Krajnc"]
 PY
+# the Python package states the same version (python/pyproject.toml, epivae.__version__)
+grep -q "^version = \"$VER\"" "$SRC/python/pyproject.toml" || { echo "FAIL: python/pyproject.toml is not version $VER"; exit 1; }
+grep -q "^__version__ = \"$VER\"" "$SRC/python/epivae/__init__.py" || { echo "FAIL: epivae.__version__ is not $VER"; exit 1; }
 echo PASS
