@@ -1,26 +1,38 @@
-/* Headers of the physics modules, grouped by the part that owns them. */
+/* Headers of the layers above core/base, core/mesh and core/io (those epivae.h
+ * includes itself), one group per folder of core/ (docs/architecture.md). */
 #ifndef EV_MODULES_H
 #define EV_MODULES_H
 
-/* generator physics */
-#include "ev_ape.h"
-#include "ev_ou.h"
+/* core/mesh */
 #include "ev_t1.h"
-#include "ev_integrate.h"
 
-/* relaxer physics */
+/* core/io: the in-memory sweep and its file */
+#include "ev_sweep.h"
+#include "ev_sweep_io.h"
+
+/* core/sparse, core/minimize */
+#include "ev_sparse.h"
+#include "ev_objective.h"
+#include "ev_minimize.h"
+#include "ev_lbfgs.h"
+#include "ev_newton.h"
+
+/* core/model: the energies */
+#include "ev_ape.h"
 #include "ev_prism.h"
 #include "ev_vae.h"
 #include "ev_projected.h"
-#include "ev_minimize.h"
-#include "ev_lbfgs.h"
-#include "ev_sparse.h"
 #include "ev_hessian.h"
-#include "ev_newton.h"
-#include "ev_sweep_io.h"
+
+/* core/generate */
+#include "ev_ou.h"
+#include "ev_integrate.h"
+#include "ev_integrate_io.h"
+
+/* core/relax */
 #include "ev_relax.h"
 
-/* analysis */
+/* core/analyze */
 #include "ev_tissue_stats.h"   /* sidedness, shape indices, Lewis, Aboav-Weaire, psi6 */
 #include "ev_structure.h"      /* structure factor S(k) with FFTW */
 #include "ev_atable.h"         /* result tables: text, JSON, HDF5, TSV */

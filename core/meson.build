@@ -1,20 +1,26 @@
-# libepivae: everything the tools share, once.
-core_sources = files('error.c', 'cpu.c', 'tissue.c', 'tissue_contract.c', 'geom.c', 'h5.c', 'tissue_io.c', 'cli.c', 'theory.c')
-# Generator physics: 2D APE energy, OU tensions, T1 transitions, integrator.
-core_sources += files('ape.c', 'ou.c', 'ou_x8.c', 't1.c', 'integrate.c')
-# Relaxer physics: 3D prism geometry, VAE and projected energies, minimizers, theory, sweep I/O.
-core_sources += files('prism.c', 'vae.c', 'projected.c', 'minimize.c', 'lbfgs.c', 'qn_pairs.c', 'sparse.c', 'sparse_order.c', 'sparse_symbolic.c', 'sparse_factor.c', 'hessian.c', 'hessian_asym.c', 'newton.c', 'sweep_io.c', 'relax.c', 'relax_cusp.c')
-# Analysis: statistics, structure factor, fits.
-core_sources += files('tissue_stats.c', 'structure.c', 'atable.c', 'sweep_analysis.c', 'fit.c')
+# libepivae: the layers below, one static library each, linked whole into one installed library.
+# Each layer compiles against its own headers and the include directories of the layers under it
+# (docs/architecture.md), so an include of a higher layer's header does not build.
+subdir('base')
+subdir('mesh')
+subdir('io')
+subdir('sparse')
+subdir('minimize')
+subdir('model')
+subdir('generate')
+subdir('relax')
+subdir('analyze')
 
-# EV_VERSION (epivae.h) = meson.build's project version, so tools, files and meson agree
-ev_version_h = configure_file(input : 'ev_version.h.in', output : 'ev_version.h',
-  configuration : {'VERSION' : meson.project_version()})
+core_ext_deps = [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep, metis_dep]
 
-epivae_lib = library('epivae', core_sources, ev_version_h,
-  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep, metis_dep],
+epivae_lib = library('epivae',
+  link_whole : [base_lib, mesh_lib, io_lib, sparse_lib, minimize_lib, model_lib, generate_lib, relax_lib,
+                analyze_lib],
+  dependencies : core_ext_deps,
   install : true)
 
+# The tools and tests see every layer's headers (epivae.h includes them all).
 epivae_dep = declare_dependency(link_with : epivae_lib,
   include_directories : include_directories('.'),
-  dependencies : [m_dep, gsl_dep, fftw_dep, hdf5_dep, hdf5_hl_dep, metis_dep])
+  dependencies : [base_dep, mesh_dep, io_dep, sparse_dep, minimize_dep, model_dep, generate_dep, relax_dep,
+                  analyze_dep] + core_ext_deps)

@@ -24,7 +24,7 @@
  * multiple of history_every steps (before the step's update) and at the end.
  *
  * Ownership: an ev_integrate owns its tissue copy, tensions, scratch arrays
- * and history. */
+ * and history. Its history and checkpoints in HDF5: ev_integrate_io.h. */
 #ifndef EV_INTEGRATE_H
 #define EV_INTEGRATE_H
 
@@ -32,7 +32,6 @@
 #include "ev_ou.h"
 #include "ev_tissue.h"
 
-#include <hdf5.h>
 #include <stdint.h>
 
 /* What a new edge's tension is after a T1. */
@@ -118,15 +117,5 @@ int ev_integrate_finish(ev_integrate *g);
 
 /* Energy of the current state at the current tensions. */
 double ev_integrate_energy(ev_integrate *g);
-
-/* Write /history (time, sigma, energy, d, t1_count, each [nhist]) under loc. */
-int ev_integrate_write_history(hid_t loc, const ev_integrate *g);
-
-/* Complete state for a bit-exact resume: tissue with its derived edge arrays
- * (edge numbering and orientation matter), tensions, generator state,
- * counters, parameters and history, under loc. */
-int ev_integrate_write_checkpoint(hid_t loc, const ev_integrate *g);
-/* Read it back; validates the tissue and every array shape. */
-int ev_integrate_read_checkpoint(hid_t loc, ev_integrate **g);
 
 #endif

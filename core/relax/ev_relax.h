@@ -27,7 +27,7 @@
 #define EV_RELAX_H
 
 #include "ev_minimize.h"
-#include "ev_sweep_io.h"
+#include "ev_sweep.h"
 #include "ev_tissue.h"
 #include "ev_vae.h"
 
@@ -158,7 +158,7 @@ int ev_relax_collapsed_sides(const ev_relax *r);
 #define EV_RELAX_SOFT 1e-6
 #define EV_RELAX_SOFT_ITERS 30
 
-/* The outcome codes of a state: enum ev_sweep_status (ev_sweep_io.h). */
+/* The outcome codes of a state: enum ev_sweep_status (ev_sweep.h). */
 
 /* Newton, after a converged state: 1 when its Hessian + the damping floor is
  * not positive definite (a stationary point that is not a minimum, e.g. a

@@ -1,5 +1,5 @@
-/* ev_relax internals shared by relax.c (driver, energies, sweeps) and
- * relax_cusp.c (collapsed sides as vertices of degree 4). Not a public header. */
+/* ev_relax internals of relax.c (driver, energies, sweeps, collapsed sides
+ * as vertices of degree 4), seen by the tests. Not a public header. */
 #ifndef EV_RELAX_IMPL_H
 #define EV_RELAX_IMPL_H
 
@@ -62,9 +62,8 @@ int ev_relax_eval(ev_relax *r, const double *x, double *f, double *g, double *B,
 /* After a run stopped because a side collapsed (stalled == EV_MIN_MONITORED),
  * with r->p.cusps: contract the collapsed sides, relax the contracted tissue,
  * put it back with those sides at zero length and test the subgradient
- * condition (relax_cusp.c). Updates the outcome arguments as
- * ev_relax_minimize; leaves the state and outcome alone when it cannot
- * resolve the collapse. */
+ * condition. Updates the outcome arguments as ev_relax_minimize; leaves the
+ * state and outcome alone when it cannot resolve the collapse. */
 int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long *iterations, int *stalled);
 
 #endif

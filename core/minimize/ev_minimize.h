@@ -18,10 +18,8 @@
  *                 Wolfe) line search, ev_lbfgs.h; vertices move at most
  *                 max_move per iteration.
  *
- * Convergence ("max force"): the first 2*npair components are grouped in
- * 2-vectors (vertex positions) and measured by their Euclidean norm, the
- * remaining components by their absolute value; max force is the largest of
- * these over the gradient. The test is max force <= ftol.
+ * Convergence ("max force", ev_minimize_force_norm of ev_objective.h): the
+ * test is max force <= ftol.
  *
  * GSL methods can stall when energy differences fall below round-off before
  * the force tolerance is met: iterate then returns EV_ENOCONV (after five
@@ -30,17 +28,11 @@
 #ifndef EV_MINIMIZE_H
 #define EV_MINIMIZE_H
 
+#include "ev_objective.h"
+
 #include <stddef.h>
 
-/* Relative energy slack below which an energy comparison is round-off: the
- * L-BFGS approximate Wolfe test and Newton's step acceptance use it. */
-#define EV_MIN_EPS_F 1e-10
-
 enum ev_minimize_method { EV_MIN_FIRE = 0, EV_MIN_CG, EV_MIN_BFGS, EV_MIN_EULER, EV_MIN_LBFGS, EV_MIN_NEWTON, EV_MIN_NMETHODS };
-
-/* Energy and gradient at x[n]: *f = f(x), g[n] = grad f(x). Returns EV_OK or
- * an ev_status (which aborts the minimization). */
-typedef int (*ev_minimize_fdf)(const double *x, double *f, double *g, void *params);
 
 typedef struct ev_minimize_opts {
     double dt;         /* FIRE initial step, Euler step (default FIRE 0.02, Euler 1e-3) */
@@ -70,16 +62,13 @@ typedef struct ev_minimize ev_minimize;
 ev_minimize *ev_minimize_alloc(int method, size_t n, size_t npair);
 void ev_minimize_free(ev_minimize *m); /* NULL is a no-op */
 
-/* Newton: the Hessian callback (called with the params given to init) and
- * the sparse matrix it fills (borrowed; order 2*npair). Call before init.
- * EV_EINVAL for other methods. */
-struct ev_sparse;
-typedef int (*ev_minimize_hess)(const double *x, struct ev_sparse *K, double *B, double *D, void *params);
+/* Newton: the Hessian callback (ev_minimize_hess, called with the params
+ * given to init) and the sparse matrix it fills (borrowed; order 2*npair).
+ * Call before init. EV_EINVAL for other methods. */
 int ev_minimize_set_hessian(ev_minimize *m, ev_minimize_hess hess, struct ev_sparse *K);
 /* Newton: a check of trial steps x -> xt [n] (1 = evaluate, 0 = shorten the
  * step; ev_newton_admissible), called with the params given to init. Call
  * after ev_minimize_set_hessian. EV_EINVAL otherwise. */
-typedef int (*ev_minimize_admissible)(const double *x, const double *xt, void *params);
 int ev_minimize_set_admissible(ev_minimize *m, ev_minimize_admissible adm);
 
 /* Start from x0[n] (copied); evaluates f and g once. opts NULL = defaults.
@@ -115,9 +104,6 @@ int ev_minimize_stalled(const ev_minimize *m);
  * (not converged, ev_minimize_stalled = EV_MIN_MONITORED). NULL removes it. */
 typedef int (*ev_minimize_monitor)(const double *x, void *params);
 void ev_minimize_set_monitor(ev_minimize *m, ev_minimize_monitor fn, long every);
-
-/* Max force of a gradient g[n] with the grouping above. */
-double ev_minimize_force_norm(size_t n, size_t npair, const double *g);
 
 /* Iterate until converged (max force <= ftol) or max_steps iterations or the
  * method stalls. *converged = 1/0. Returns EV_OK (also when not converged) or

@@ -31,7 +31,7 @@
 #ifndef EV_NEWTON_H
 #define EV_NEWTON_H
 
-#include "ev_minimize.h"
+#include "ev_objective.h"
 #include "ev_sparse.h"
 
 #include <stddef.h>

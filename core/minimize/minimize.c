@@ -72,19 +72,6 @@ void ev_minimize_defaults(int method, ev_minimize_opts *o)
     o->memory = 10;
 }
 
-double ev_minimize_force_norm(size_t n, size_t npair, const double *g)
-{
-    double m = 0.0;
-    for (size_t i = 0; i < npair; i++) {
-        double s = g[2 * i] * g[2 * i] + g[2 * i + 1] * g[2 * i + 1];
-        if (s > m) m = s;
-    }
-    m = sqrt(m);
-    for (size_t i = 2 * npair; i < n; i++)
-        if (fabs(g[i]) > m) m = fabs(g[i]);
-    return m;
-}
-
 ev_minimize *ev_minimize_alloc(int method, size_t n, size_t npair)
 {
     if (method < 0 || method >= EV_MIN_NMETHODS || n == 0 || 2 * npair > n) {

@@ -11,7 +11,7 @@
  * or, below round-off, the approximate Wolfe conditions of Hager & Zhang
  * (SIAM J. Optim. 16, 170 (2005)):
  *     sigma phi'(0) <= phi'(a) <= (2 delta - 1) phi'(0),  phi(a) <= phi(0) + eps |phi(0)|
- * with delta = 0.1, sigma = 0.9, eps = EV_MIN_EPS_F (ev_minimize.h). The second set uses
+ * with delta = 0.1, sigma = 0.9, eps = EV_MIN_EPS_F (ev_objective.h). The second set uses
  * only the directional derivative, which stays accurate when f does not.
  * Brackets are shrunk by safeguarded secant steps on phi'. A vertex (each of
  * the first npair 2-vectors of the unknowns) moves at most max_move per
@@ -21,7 +21,7 @@
 #ifndef EV_LBFGS_H
 #define EV_LBFGS_H
 
-#include "ev_minimize.h"
+#include "ev_objective.h"
 
 #include <stddef.h>
 
