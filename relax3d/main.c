@@ -1,6 +1,6 @@
 /* epivae-relax3d — relax 3D VAE prism monolayers or their 2D projection over
- * quasistatic sweeps of the aspect ratio xi, of p0, or of gamma (DESIGN §2.2,
- * §2.3, §3). A thin layer over ev_relax; usage in docs/relax3d.md, output in
+ * quasistatic sweeps of the aspect ratio xi, of p0, or of gamma. A thin layer
+ * over ev_relax; models and usage in docs/relax3d.md, output in
  * docs/FORMAT-sweep.md. */
 #include "epivae.h"
 

@@ -3,7 +3,7 @@
  * window [xi-, xi+] of a xi sweep beside Eq. 7, the energy beside F(xi) and
  * W_floppy, and the cell-area distribution of one step (Fig. 2, S2, S3).
  *
- * Reader (schema "epivae-sweep", DESIGN §3). Datasets under /sweep, n rows:
+ * Reader (schema "epivae-sweep", docs/FORMAT-sweep.md). Datasets under /sweep, n rows:
  *   required: control, xi, p0, energy (total W), mean_p [n]; converged [n]
  *             (integer 0/1); cell_p [n,nc]
  *   optional: cell_area [n,nc], box [n,2], height, max_force, w [n],

@@ -1,5 +1,5 @@
 /* ev_cli — what the three thin tools share: strict number parsing, the
- * argument-error contract (DESIGN §4: "prog: message" on stderr, exit 2),
+ * argument-error contract of every tool ("prog: message" on stderr, exit 2),
  * and progress reporting on stderr. */
 #ifndef EV_CLI_H
 #define EV_CLI_H

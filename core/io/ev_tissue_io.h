@@ -1,4 +1,4 @@
-/* ev_tissue_io — the tissue part of the file contract (DESIGN §3, docs/FORMAT.md).
+/* ev_tissue_io — the tissue part of the file contract (docs/FORMAT.md).
  *
  * Layout under a location loc (the file root, or a group such as /input):
  *   box                 float64[2]        Lx, Ly

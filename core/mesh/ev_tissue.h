@@ -69,7 +69,7 @@ int ev_tissue_build_edges(ev_tissue *t);
  * with fewer than 3 sides, or on a bad edge index or no memory. */
 ev_tissue *ev_tissue_contract(const ev_tissue *t, int nside, const int *edges, int *vmap);
 
-/* Full consistency check (DESIGN §4): box positive and finite, coordinates
+/* Full consistency check (what a reader validates, docs/FORMAT.md): box positive and finite, coordinates
  * finite, indices in range, 3 <= sides <= EV_MAX_SIDES, no repeated vertex in a
  * cell, every edge in exactly two cells with opposite orientation, every edge
  * shorter than half the box, V - E + F = 0, every cell counter-clockwise with

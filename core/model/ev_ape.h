@@ -1,5 +1,5 @@
 /* ev_ape — the 2D area-and-perimeter-elasticity energy with line tensions
- * (DESIGN §2.1, SM II):
+ * (SM II of the paper; docs/generator.md):
  *
  *     E = sum_k [ kA (A_k - 1)^2 + (P_k - P0)^2 ] + sum_j dgamma_j l_j
  *

@@ -1,5 +1,5 @@
 /* ev_projected — the 2D-projected model (kV -> infinity; main text Eq. 4-5,
- * DESIGN §2.3) and its analytic gradient.
+ * docs/relax3d.md) and its analytic gradient.
  *
  * Unit-area cells in a fixed box of area N (the number of cells), so a cell's
  * perimeter P_k is its renormalized perimeter p_k:

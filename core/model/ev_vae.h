@@ -1,5 +1,5 @@
 /* ev_vae — the 3D Volume-and-Area-Elasticity energy of a prism monolayer
- * (main text Eq. 1, SM I; DESIGN §2.2) and its analytic gradient.
+ * (main text Eq. 1, SM I; docs/relax3d.md) and its analytic gradient.
  *
  *   W = sum_k [ kV (V_k - 1)^2 + (S_k - S0)^2 - (gamma/2) A_k^(l) ]
  *       + sum_k kh (h - h0)^2 + sum_k kP (P_k^apical - L0)^2

@@ -1,6 +1,7 @@
 /* ev_relax — the relaxer's driver: one tissue state, its control value, its
  * relaxation, observables and quasistatic sweeps with bisection refinement
- * (DESIGN §2.2-2.3; the tool epivae-relax3d is a thin layer over this).
+ * (the models: docs/relax3d.md; the tool epivae-relax3d is a thin layer over
+ * this).
  *
  * Models: EV_MODEL_VAE, the 3D prism energy of ev_vae (in-plane vertex
  * positions, basal positions in asymmetric mode, the height h and, with

@@ -6,7 +6,7 @@ analysis_write_fixtures = executable('write_fixtures', 'write_fixtures.c', depen
 test('test_analyze_cli', find_program('test_analyze_cli.sh'),
   args : [epivae_analyze.full_path(), analysis_write_fixtures.full_path()],
   depends : [epivae_analyze, analysis_write_fixtures], env : test_env, suite : 'analysis')
-# end to end with the real generator and relaxer (pipes, as in DESIGN §1)
+# end to end with the real generator and relaxer (pipes: generate | relax3d | analyze)
 test('test_pipeline', find_program('test_pipeline.sh'),
   args : [epivae_generate.full_path(), relax3d_exe.full_path(), epivae_analyze.full_path()],
   depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'analysis')

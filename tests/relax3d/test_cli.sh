@@ -1,5 +1,5 @@
 #!/bin/sh
-# Tool contract of epivae-relax3d (DESIGN §4): help/version, argument errors
+# Tool contract of epivae-relax3d: help/version, argument errors
 # (exit 2, one "prog: message" line, no output), bad input (exit 1, message
 # naming the file, no output), pipes, determinism, and the sweep file's
 # content (checked with Debian's python3 + h5py when present).
