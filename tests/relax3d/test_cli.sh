@@ -1,5 +1,5 @@
 #!/bin/sh
-# Tool contract of epivae-relax3d (DESIGN §4): help/version, argument errors
+# Tool contract of epivae-relax3d: help/version, argument errors
 # (exit 2, one "prog: message" line, no output), bad input (exit 1, message
 # naming the file, no output), pipes, determinism, and the sweep file's
 # content (checked with Debian's python3 + h5py when present).
@@ -16,7 +16,7 @@ bad() { echo "FAIL: $*"; fail=1; }
 "$MK" 4 4 "$T/hex.h5" || { echo "cannot make lattice"; exit 1; }
 
 "$R" --help > "$T/help" 2>&1 && grep -q "Usage" "$T/help" && ok "--help" || bad "--help"
-# the version is meson.build's (core/ev_version.h.in), not a second copy in a header
+# the version is meson.build's (core/base/ev_version.h.in), not a second copy in a header
 "$R" --version | grep -qx "epivae-relax3d ${EPIVAE_VERSION:?}" && ok "--version is $EPIVAE_VERSION" \
     || bad "--version: $("$R" --version) (meson: $EPIVAE_VERSION)"
 
