@@ -112,8 +112,11 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
  * collapsing side at about that length), relaxes the contracted
  * tissue with the same method and tolerance within max_steps /
  * EV_RELAX_CUSP_BUDGET iterations (one that is slow there is critical, like
- * the states next to q*, not held by a cusp), recursively up to
- * EV_RELAX_CUSP_DEPTH nested contractions when more sides collapse there,
+ * the states next to q*, not held by a cusp); when more sides collapse
+ * there, or its budget ends with sides held short, those sides join the
+ * contracted set and the contraction is made again from that state with a
+ * fresh budget, up to EV_RELAX_CUSP_DEPTH rounds (a cascade is one set, not
+ * nested contractions with shrinking budgets); it then
  * puts it back with those sides at zero length and evaluates the condition:
  * the max force of the state is then a bound on the largest vertex norm of
  * the least subgradient, max(f_c, f_c / 2 + max over the sides of max(0,

@@ -880,53 +880,82 @@ static int subgradient(ev_relax *r, const int *list, int n, double *excess, doub
     return st;
 }
 
-/* Relax the tissue with the sides list[n] contracted; on success (the
- * contracted run converged) r->t holds its state with those sides at zero
- * length, *fmax the run's max force, and 1 is returned, else 0 (r->t
- * untouched) or < 0 an error. */
-static int relax_contracted(ev_relax *r, const int *list, int n, long *iterations, double *fmax_out)
+/* Relax the tissue with the sides list[*n] contracted. The contracted run
+ * does not resolve collapses of its own: when it stops without converging
+ * (more sides collapsed, or its budget spent with sides held short), the
+ * sides then shorter than EV_RELAX_CUSP_CONTRACT sqrt(A) join the list and
+ * the contraction is made again from that run's state, with a fresh budget,
+ * up to EV_RELAX_CUSP_DEPTH rounds (a cascade of collapses, one set). On
+ * success (a contracted run converged) r->t holds its state with the listed
+ * sides at zero length, list[*n] the sides contracted, *fmax the run's max
+ * force, and 1 is returned, else 0 (r->t untouched) or < 0 an error. */
+static int relax_contracted(ev_relax *r, int *list, int *n_io, long *iterations, double *fmax_out)
 {
     ev_tissue *t = r->t;
+    const size_t nv2 = (size_t)t->nv * 2;
     int *vmap = malloc(((size_t)t->nv + 1) * sizeof *vmap);
-    if (!vmap) return -ev_error_set(EV_ENOMEM, "out of memory");
-    ev_tissue *ct = ev_tissue_contract(t, n, list, vmap);
-    ev_relax *sub = NULL;
-    int ok = 0;
-    if (!ct) goto done; /* e.g. a triangle would lose a side */
-    ev_relax_params sp = r->p;
-    sp.perturb = 0.0;
-    sp.max_steps = r->p.max_steps / EV_RELAX_CUSP_BUDGET > 0 ? r->p.max_steps / EV_RELAX_CUSP_BUDGET : 1;
-    sub = ev_relax_alloc(ct, &sp);
-    if (!sub) goto done;
-    /* the state itself, not alloc's rescaling of it */
-    sub->t->box[0] = t->box[0];
-    sub->t->box[1] = t->box[1];
-    memcpy(sub->t->pos, ct->pos, (size_t)ct->nv * 2 * sizeof *ct->pos);
-    sub->t->height = t->height;
-    sub->p0 = r->p0;
-    sub->xi = r->xi;
-    sub->depth = r->depth + 1;
-    int conv = 0, why = 0;
-    double fmax;
-    long it = 0;
-    int st = ev_relax_minimize(sub, &conv, &fmax, &it, &why);
-    *iterations += it;
-    if (st == EV_ENOMEM) {
-        ok = -st;
-        goto done;
+    double *keep = malloc((nv2 + 1) * sizeof *keep);
+    if (!vmap || !keep) {
+        free(vmap);
+        free(keep);
+        return -ev_error_set(EV_ENOMEM, "out of memory");
     }
-    if (st || !conv) goto done;
-    for (int v = 0; v < t->nv; v++) {
-        t->pos[2 * v] = sub->t->pos[2 * vmap[v]];
-        t->pos[2 * v + 1] = sub->t->pos[2 * vmap[v] + 1];
+    memcpy(keep, t->pos, nv2 * sizeof *keep);
+    const double keep_h = t->height;
+    int ok = 0, n = *n_io;
+    for (int round = 0; round < EV_RELAX_CUSP_DEPTH && ok == 0; round++) {
+        ev_tissue *ct = ev_tissue_contract(t, n, list, vmap);
+        if (!ct) break; /* e.g. a triangle would lose a side */
+        ev_relax_params sp = r->p;
+        sp.perturb = 0.0;
+        sp.max_steps = r->p.max_steps / EV_RELAX_CUSP_BUDGET > 0 ? r->p.max_steps / EV_RELAX_CUSP_BUDGET : 1;
+        ev_relax *sub = ev_relax_alloc(ct, &sp);
+        if (!sub) {
+            ev_tissue_free(ct);
+            break;
+        }
+        /* the state itself, not alloc's rescaling of it */
+        sub->t->box[0] = t->box[0];
+        sub->t->box[1] = t->box[1];
+        memcpy(sub->t->pos, ct->pos, (size_t)ct->nv * 2 * sizeof *ct->pos);
+        sub->t->height = t->height;
+        sub->p0 = r->p0;
+        sub->xi = r->xi;
+        sub->depth = EV_RELAX_CUSP_DEPTH; /* no nested resolution: the list grows here instead */
+        int conv = 0, why = 0, grew = 0;
+        double fmax;
+        long it = 0;
+        int st = ev_relax_minimize(sub, &conv, &fmax, &it, &why);
+        *iterations += it;
+        if (st == EV_ENOMEM) {
+            ok = -st;
+        } else if (!st) {
+            for (int v = 0; v < t->nv; v++) {
+                t->pos[2 * v] = sub->t->pos[2 * vmap[v]];
+                t->pos[2 * v + 1] = sub->t->pos[2 * vmap[v] + 1];
+            }
+            t->height = sub->t->height;
+            if (conv) {
+                *fmax_out = fmax;
+                ok = 1;
+            } else {
+                const int m = collapsed_list(r, list, 0); /* the contracted sides and the new ones */
+                grew = m > n;
+                n = m;
+            }
+        }
+        ev_relax_free(sub);
+        ev_tissue_free(ct);
+        if (ok == 0 && !grew) break;
     }
-    t->height = sub->t->height;
-    *fmax_out = fmax;
-    ok = 1;
-done:
-    ev_relax_free(sub);
-    ev_tissue_free(ct);
+    if (ok == 1) {
+        *n_io = n;
+    } else {
+        memcpy(t->pos, keep, nv2 * sizeof *keep);
+        t->height = keep_h;
+    }
     free(vmap);
+    free(keep);
     if (ok == 0) ev_error_clear();
     return ok;
 }
@@ -951,7 +980,7 @@ int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long 
     int n = collapsed_list(r, list, 0);
     if (n == 0) goto done;
     double fsub = INFINITY;
-    int ok = relax_contracted(r, list, n, iterations, &fsub);
+    int ok = relax_contracted(r, list, &n, iterations, &fsub);
     if (ok < 0) {
         st = -ok;
         goto done;
