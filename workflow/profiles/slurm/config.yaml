@@ -10,6 +10,7 @@ keep-going: true
 rerun-incomplete: true
 printshellcmds: true
 max-jobs-per-second: 5
+max-status-checks-per-second: 1   # Snakemake 7 turns anything above 1 (the default is 10) into 0.03: one sacct round per 33 s
 default-resources:
   - runtime=60
   - mem_mb=2000
