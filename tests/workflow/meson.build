@@ -2,3 +2,8 @@
 test('workflow', find_program('sh'),
   args : [files('test_workflow.sh')],
   env : test_env, suite : 'workflow', timeout : 120)
+# The workflow through a throwaway one-node Slurm (workflow/slurm/test-one-node.sh, ~10 min, root):
+# suite slurm, run only with EPIVAE_SLURM_TEST=1 (skipped otherwise), alone (it times both cores).
+test('workflow-slurm', find_program('sh'),
+  args : [files('test_slurm.sh')],
+  env : test_env, suite : 'slurm', timeout : 3600, is_parallel : false)

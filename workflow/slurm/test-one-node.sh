@@ -87,8 +87,8 @@ start() { # name command...: start a daemon in the foreground mode, as our child
 }
 
 wait_for() { # seconds what command...: retry until the command succeeds
-  local n=$1 what=$2 i; shift 2
-  for i in $(seq 1 "$n"); do "$@" >/dev/null 2>&1 && return 0; sleep 1; done
+  local n=$1 what=$2 end=$((SECONDS + $1)); shift 2
+  while [ "$SECONDS" -lt "$end" ]; do timeout 20 "$@" >/dev/null 2>&1 && return 0; sleep 1; done
   echo "--- logs:"; tail -n 20 "$T"/log/* 2>/dev/null
   die "$what not up after $n s"
 }
@@ -153,6 +153,7 @@ ReturnToService=2
 AccountingStorageType=accounting_storage/slurmdbd
 AccountingStorageHost=127.0.0.1
 AccountingStoragePort=$P_DBD
+AccountingStoragePass=$MUNGESOCK
 JobCompType=jobcomp/none
 NodeName=$NODE NodeAddr=127.0.0.1 NodeHostname=$NODE CPUs=$CPUS RealMemory=$MEM State=UNKNOWN
 PartitionName=debug Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
@@ -189,7 +190,7 @@ mariadb-install-db --no-defaults --datadir="$T/mysql" --user=root --skip-test-db
   || { tail -n 20 "$T/log/mariadb-install.log"; die "mariadb-install-db failed"; }
 start mariadbd mariadbd --no-defaults --datadir="$T/mysql" --socket="$SQLSOCK" --port="$P_SQL" \
   --bind-address=127.0.0.1 --skip-name-resolve --user=root --pid-file="$T/mariadbd.pid" \
-  --log-error="$T/log/mariadbd.log" --innodb-lock-wait-timeout=900 --innodb-buffer-pool-size=256M
+  --log-error="$T/log/mariadbd.log" --innodb-lock-wait-timeout=900 --innodb-buffer-pool-size=1024M
 wait_for 60 mariadbd mariadb-admin --no-defaults -S "$SQLSOCK" -u root ping
 mariadb --no-defaults -S "$SQLSOCK" -u root <<EOF
 CREATE USER 'slurm'@'127.0.0.1' IDENTIFIED BY '$DBPASS';
@@ -207,8 +208,7 @@ say "slurmctld (port $P_CTLD), slurmd (port $P_SLURMD): node $NODE, $CPUS CPUs, 
 start slurmctld slurmctld -D -i
 wait_for 60 slurmctld scontrol ping
 start slurmd slurmd -D -N "$NODE"
-node_idle() { sinfo -h -n "$NODE" -o %T | grep -qx idle; }
-wait_for 60 "slurmd (node idle)" node_idle
+wait_for 60 "slurmd (node idle)" sh -c "sinfo -h -n '$NODE' -o %T | grep -qx idle"
 timeout 120 srun -N1 -n1 true || die "srun true failed on the new cluster"
 
 # ---------------------------------------------------------------- the two runs
