@@ -10,10 +10,27 @@ keep-going: true
 rerun-incomplete: true
 printshellcmds: true
 max-jobs-per-second: 5
-max-status-checks-per-second: 1   # Snakemake 7 turns anything above 1 (the default is 10) into 0.03: one sacct round per 33 s
+max-status-checks-per-second: 1   # job-state queries (sacct); Snakemake 7 turns any value above 1,
+                                  # the default 10 among them, into 0.03: one query per 33 s
 default-resources:
   - runtime=60
   - mem_mb=2000
   - cpus_per_task=1
 #  - slurm_partition=compute
 #  - slurm_account=myproject
+# A sweep and the analysis of its output run as one Slurm job (one job costs ~5 s beyond its
+# command: Snakemake starts twice in it). Small configurations on few nodes gain a little more
+# from --group-components sweep=4 --cores 1 (four such pairs in series on one CPU); not here, as
+# it would run four of the paper's long sweeps in series. Numbers: docs/workflow.md.
+groups:
+  - p0_sweep=sweep
+  - xi_sweep=sweep
+  - mf_window_sweep=sweep
+  - vae_fig1=sweep
+  - vae_fig3a=sweep
+  - freebox_gamma=sweep
+  - mf_chi_sweep=sweep
+  - vae_state=sweep
+  - vae_height=sweep
+  - vae_asymmetric=sweep
+  - analyze=sweep
