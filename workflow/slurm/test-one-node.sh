@@ -63,7 +63,7 @@ cleanup() {
   trap - EXIT INT TERM
   [ -n "$SNAKE" ] && stop_pid "$SNAKE" snakemake
   if [ -n "${PID[slurmctld]:-}" ] && kill -0 "${PID[slurmctld]}" 2>/dev/null; then
-    scancel --full --quiet --user=root >/dev/null 2>&1          # this cluster's jobs only
+    scancel --quiet --user=root >/dev/null 2>&1          # this cluster's jobs only
     for i in $(seq 1 20); do [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break; sleep 1; done
   fi
   for ((i = ${#ORDER[@]} - 1; i >= 0; i--)); do d=${ORDER[i]}; stop_pid "${PID[$d]}" "$d"; done
