@@ -888,20 +888,13 @@ static int subgradient(ev_relax *r, const int *list, int n, double *excess, doub
  * up to EV_RELAX_CUSP_DEPTH rounds (a cascade of collapses, one set). On
  * success (a contracted run converged) r->t holds its state with the listed
  * sides at zero length, list[*n] the sides contracted, *fmax the run's max
- * force, and 1 is returned, else 0 (r->t untouched) or < 0 an error. */
+ * force, and 1 is returned, else 0 (r->t left where the last round ended:
+ * the caller restores it) or < 0 an error. */
 static int relax_contracted(ev_relax *r, int *list, int *n_io, long *iterations, double *fmax_out)
 {
     ev_tissue *t = r->t;
-    const size_t nv2 = (size_t)t->nv * 2;
     int *vmap = malloc(((size_t)t->nv + 1) * sizeof *vmap);
-    double *keep = malloc((nv2 + 1) * sizeof *keep);
-    if (!vmap || !keep) {
-        free(vmap);
-        free(keep);
-        return -ev_error_set(EV_ENOMEM, "out of memory");
-    }
-    memcpy(keep, t->pos, nv2 * sizeof *keep);
-    const double keep_h = t->height;
+    if (!vmap) return -ev_error_set(EV_ENOMEM, "out of memory");
     int ok = 0, n = *n_io;
     for (int round = 0; round < EV_RELAX_CUSP_DEPTH && ok == 0; round++) {
         ev_tissue *ct = ev_tissue_contract(t, n, list, vmap);
@@ -948,14 +941,8 @@ static int relax_contracted(ev_relax *r, int *list, int *n_io, long *iterations,
         ev_tissue_free(ct);
         if (ok == 0 && !grew) break;
     }
-    if (ok == 1) {
-        *n_io = n;
-    } else {
-        memcpy(t->pos, keep, nv2 * sizeof *keep);
-        t->height = keep_h;
-    }
+    if (ok == 1) *n_io = n;
     free(vmap);
-    free(keep);
     if (ok == 0) ev_error_clear();
     return ok;
 }
@@ -985,8 +972,8 @@ int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long 
         st = -ok;
         goto done;
     }
-    if (ok == 0) goto done;
-    n = collapsed_list(r, list, 1); /* the contracted sides, and those of nested contractions */
+    if (ok == 0) goto unresolved;
+    n = collapsed_list(r, list, 1); /* the contracted sides */
     double excess = INFINITY;
     int sg = subgradient(r, list, n, &excess, open);
     if (sg && sg != EV_ENOCONV) {
@@ -1030,7 +1017,7 @@ int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long 
             goto done; /* r->ncollapsed as that run left it */
         }
     }
-    /* not resolved: the state as the monitor stopped it */
+unresolved: /* the state as the monitor stopped it */
     memcpy(t->pos, keep, nv2 * sizeof *keep);
     t->height = keep_h;
     r->ncollapsed = 0;
