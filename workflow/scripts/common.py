@@ -10,6 +10,7 @@ theory curves drawn beside the data.
 import json
 import math
 import os
+import subprocess
 import sys
 
 import matplotlib
@@ -219,3 +220,20 @@ def log_xi_axis(ax):
     ax.set_xticks(ticks)
     ax.set_xticklabels([f"{t:g}" for t in ticks])
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def made_by(bin_dir):
+    """'epivae VERSION (commit C)': the tools' version (of the build in bin_dir) and the source
+    tree's commit ('-dirty' when tracked files other than the outputs under figures/ and docs/img/
+    differ from it)."""
+    def run(*cmd):
+        try:
+            return subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return ""
+    tool = os.path.join(bin_dir, "relax3d", "epivae-relax3d")
+    version = run(tool, "--version").split()[-1:] or ["(version unknown)"]
+    commit = run("git", "rev-parse", "--short", "HEAD") or "unknown"
+    if run("git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!figures", ":!docs/img"):
+        commit += "-dirty"
+    return f"epivae {version[0]} (commit {commit})"
