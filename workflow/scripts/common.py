@@ -4,9 +4,10 @@
 Every figure script is called as `/usr/bin/python3 SCRIPT.py SPEC`, SPEC a JSON object written by
 the Snakefile: "out" (the output path without extension), "config" (the configuration's name) and
 the HDF5 files it reads. The scripts read only the tools' HDF5 outputs (epivae-tissue,
-epivae-sweep, epivae-analysis); the closed forms below are the paper's equations, used for the
+epivae-sweep, epivae-analysis), through the readers of python/epivae; the closed forms below are the paper's equations, used for the
 theory curves drawn beside the data.
 """
+import functools
 import json
 import math
 import os
@@ -16,9 +17,13 @@ import matplotlib
 import matplotlib.ticker
 
 matplotlib.use("Agg")
-import h5py  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+# The file readers are the package python/epivae of this repository (docs/python.md), used from the
+# source tree so that the figures never depend on an installed copy of another version.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+import epivae  # noqa: E402
 
 # ---------------------------------------------------------------- closed forms (main text, SM III)
 Q6 = 2 ** 1.5 * 3 ** 0.25                      # perimeter of the unit-area regular hexagon
@@ -49,7 +54,7 @@ def p0_of_xi(xi, S0, gamma=0.0):
     return np.sqrt(A) * (S0 - 2 * A + gamma / 4.0)
 
 
-# ---------------------------------------------------------------- I/O
+# ---------------------------------------------------------------- I/O (python/epivae)
 
 def spec():
     if len(sys.argv) != 2:
@@ -57,39 +62,47 @@ def spec():
     return json.loads(sys.argv[1])
 
 
-def _val(v):
-    if isinstance(v, (bytes, np.bytes_)):
-        return v.decode()
-    if isinstance(v, np.ndarray) and v.shape == ():
-        return v[()]
-    return v
+def _read(reader, path):
+    """reader(path) of python/epivae; a file it refuses ends the script with its one-line message."""
+    try:
+        return reader(path)
+    except epivae.FormatError as e:
+        sys.exit(str(e))
+
+
+@functools.lru_cache(maxsize=None)
+def _analysis_file(path):
+    """epivae.read_analysis, once per file and script run (a figure asks for one file many times)."""
+    return _read(epivae.read_analysis, path)
+
+
+def _section(path, group):
+    """A result group of an epivae-analysis file: "/" (the root), "mean_field" or "files/NNN"."""
+    a = _analysis_file(path)
+    if group in ("", "/"):
+        return {"attrs": a["attrs"], "tables": {}}
+    if group == "mean_field":
+        return a["mean_field"] or {"attrs": {}, "tables": {}}
+    kind, _, index = group.partition("/")
+    if kind == "files" and index.isdigit() and int(index) < len(a["files"]):
+        return a["files"][int(index)]
+    return {"attrs": {}, "tables": {}}
 
 
 def attrs(path, group="/"):
-    """Root (or group) attributes of an HDF5 file, strings decoded."""
-    with h5py.File(path, "r") as f:
-        return {k: _val(v) for k, v in f[group].attrs.items()}
+    """The attributes of a group of an epivae-analysis file ("/", "mean_field", "files/NNN")."""
+    return _section(path, group)["attrs"]
 
 
 def table(path, group):
-    """An epivae-analysis table (a group of equal-length 1-D datasets) as a dict of arrays."""
-    with h5py.File(path, "r") as f:
-        if group not in f:
-            return {}
-        g = f[group]
-        return {k: (np.array([_val(x) for x in g[k][()]]) if g[k].dtype.kind in "OS" else g[k][()])
-                for k in g}
-
-
-def check_schema(path, schema):
-    s = attrs(path).get("schema")
-    if s != schema:
-        sys.exit(f"{path}: schema {s!r}, expected {schema!r}")
+    """An epivae-analysis table, GROUP/NAME ("files/000/steps", "mean_field/window"), as a dict of
+    arrays; {} when the file has no such table."""
+    parent, _, name = group.rpartition("/")
+    return _section(path, parent)["tables"].get(name, {})
 
 
 def analysis(path, index=0):
-    """(attributes, path) of /files/NNN of an epivae-analysis file."""
-    check_schema(path, "epivae-analysis")
+    """The attributes of input file INDEX of an epivae-analysis file."""
     return attrs(path, f"files/{index:03d}")
 
 
@@ -100,22 +113,14 @@ def steps(path, index=0):
     return {k: v[o] for k, v in t.items()}
 
 
-def read_tissue(path, prefix=""):
-    """box [2], positions [nv,2], list of vertex-index arrays (CCW) of a tissue (or /input)."""
-    with h5py.File(path, "r") as f:
-        g = f[prefix] if prefix else f
-        box = g["box"][()]
-        pos = g["vertices/position"][()]
-        off = g["cells/offset"][()]
-        vert = g["cells/vertex"][()]
-    cells = [vert[off[c]:off[c + 1]] for c in range(len(off) - 1)]
-    return box, pos, cells
+def read_tissue(path):
+    """An epivae-tissue file (epivae.Tissue: box, positions, cells, ...)."""
+    return _read(epivae.read_tissue, path)
 
 
-def read_sweep(path, names):
-    check_schema(path, "epivae-sweep")
-    with h5py.File(path, "r") as f:
-        return {n: f["sweep/" + n][()] for n in names if "sweep/" + n in f}
+def read_sweep(path):
+    """An epivae-sweep file (epivae.Sweep: s["xi"], s["position"], ..., s.input the input tissue)."""
+    return _read(epivae.read_sweep, path)
 
 
 def unwrap(poly, box):

@@ -25,9 +25,9 @@ def patch(polys, box, frac):
 
 
 for i, row in enumerate(rows):
-    sw = C.read_sweep(row["sweep"], ["xi", "position", "box", "height", "cell_p", "mean_p", "p0", "converged"])
+    sw = C.read_sweep(row["sweep"])
     st = C.steps(row["analysis"])
-    _, _, cells = C.read_tissue(row["sweep"], "input")
+    cells = sw.input.cells
     sides = np.array([len(c) for c in cells])
     nc = len(cells)
     first = None

@@ -14,7 +14,8 @@ fig, axes = C.plt.subplots(2, n, figsize=(3.3 * n, 6.4), gridspec_kw={"height_ra
                            squeeze=False)
 letters = "abcdefghi"
 for i, lv in enumerate(levels):
-    box, pos, cells = C.read_tissue(lv["tissue"])
+    tissue = C.read_tissue(lv["tissue"])
+    box, pos, cells = tissue.box, tissue.positions, tissue.cells
     polys = C.cell_polygons(pos, cells, box)
     sides = np.array([len(c) for c in cells])
     a = C.analysis(lv["analysis"])

@@ -9,7 +9,7 @@ import common as C
 
 sp = C.spec()
 st = sp["states"]
-areas = [C.read_sweep(s["sweep"], ["cell_area"])["cell_area"][-1] for s in st]
+areas = [C.read_sweep(s["sweep"])["cell_area"][-1] for s in st]
 lo = min(a.min() for a in areas)
 hi = max(a.max() for a in areas)
 pad = 0.05 * (hi - lo) + 1e-6

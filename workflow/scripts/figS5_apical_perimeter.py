@@ -9,7 +9,7 @@ import common as C
 sp = C.spec()
 L0, E, qa, qb, qa_sd, qb_sd, P0, conv = [], [], [], [], [], [], [], []
 for s in sp["states"]:
-    sw = C.read_sweep(s["sweep"], ["energy", "cell_q_apical", "cell_q_basal", "p0", "box", "converged"])
+    sw = C.read_sweep(s["sweep"])
     nc = sw["cell_q_apical"].shape[1]
     A = sw["box"][-1][0] * sw["box"][-1][1] / nc
     L0.append(s["L0"])
