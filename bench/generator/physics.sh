@@ -1,5 +1,5 @@
 #!/bin/sh
-# Disorder d of the presets over seeds (the numbers in docs/generator.md).
+# Disorder d of the presets over seeds (the numbers in docs/results.md, "Samples").
 # Long: one N = 1024 run is 2000-2500 time units (2-2.5e6 steps).
 # Usage: bench/generator/physics.sh OUTDIR "SEEDS" "PRESETS" [extra epivae-generate options]
 #   e.g. bench/generator/physics.sh /tmp/d "1 2 3 4 5" "d0.493 d0.437 d0.213"

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Benchmark of epivae-relax3d (numbers in docs/relax3d.md).
+# Benchmark of epivae-relax3d (numbers in docs/performance.md).
 #   bench/relax3d/run.sh [BUILD_DIR] [SAMPLE]
 # SAMPLE defaults to data/tissue_d0.437.h5 (1024 cells, d ~ 0.437) when it
 # exists, else a 32x32 hexagonal lattice with every coordinate displaced
