@@ -2,7 +2,8 @@ project('epivae', 'c',
   version : '0.5.0',
   license : 'MIT',
   meson_version : '>= 1.0',
-  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized'])
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized',
+                    'pkgconfig.relocatable=true'])
 
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
@@ -26,5 +27,7 @@ subdir('core')
 subdir('generator')
 subdir('relax3d')
 subdir('analysis')
+subdir('tools')
+subdir('share')
 subdir('tests')
 subdir('bench')

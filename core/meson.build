@@ -17,7 +17,36 @@ epivae_lib = library('epivae',
   link_whole : [base_lib, mesh_lib, io_lib, sparse_lib, minimize_lib, model_lib, generate_lib, relax_lib,
                 analyze_lib],
   dependencies : core_ext_deps,
+  version : meson.project_version(),
+  soversion : meson.project_version().split('.')[0],
   install : true)
+
+# The public headers, installed under include/epivae/: epivae.h and every header it includes
+# (ev_modules.h, each layer's ev_*.h, the generated ev_version.h). The *_impl.h files and
+# minimize/qn_pairs.h are the solvers' internals and stay private.
+install_headers('epivae.h', 'ev_modules.h', ev_version_h,
+  files('base/ev_error.h', 'base/ev_cpu.h', 'base/ev_cli.h',
+        'mesh/ev_tissue.h', 'mesh/ev_geom.h', 'mesh/ev_t1.h',
+        'io/ev_h5.h', 'io/ev_tissue_io.h', 'io/ev_sweep.h', 'io/ev_sweep_io.h',
+        'sparse/ev_sparse.h',
+        'minimize/ev_objective.h', 'minimize/ev_minimize.h', 'minimize/ev_lbfgs.h',
+        'minimize/ev_newton.h',
+        'model/ev_ape.h', 'model/ev_prism.h', 'model/ev_vae.h', 'model/ev_projected.h',
+        'model/ev_hessian.h', 'model/ev_theory.h',
+        'generate/ev_ou.h', 'generate/ev_integrate.h', 'generate/ev_integrate_io.h',
+        'relax/ev_relax.h',
+        'analyze/ev_tissue_stats.h', 'analyze/ev_structure.h', 'analyze/ev_atable.h',
+        'analyze/ev_sweep_analysis.h', 'analyze/ev_fit.h'),
+  subdir : 'epivae')
+
+# epivae.pc: `pkg-config --cflags --libs epivae`. The installed headers include <hdf5.h>,
+# and <gsl/...>, so HDF5 and GSL are public requirements. The file is relocatable (project default
+# option pkgconfig.relocatable): a tree installed with --destdir and moved works as it is.
+import('pkgconfig').generate(epivae_lib,
+  name : 'epivae',
+  description : 'Planar epithelia with volume- and area elasticity: tissues, 3D VAE relaxer, analysis',
+  subdirs : 'epivae',
+  requires : ['hdf5', 'gsl'])
 
 # The tools and tests see every layer's headers (epivae.h includes them all).
 epivae_dep = declare_dependency(link_with : epivae_lib,
