@@ -129,8 +129,7 @@ static int add_tissue(ev_atable_section *s, const ev_tissue *t, const options *o
     ev_atable_num(s, "d", ts->d);
     ev_atable_num(s, "mean_n", ts->mean_n);
     ev_atable_num(s, "mu2", ts->mu2);
-    nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->P);
-    ev_atable_str(s, "P_n", buf);
+    ev_atable_nmap(s, "P_n", ts->n_lo, ts->n_hi, ts->P);
     ev_atable_num(s, "psi6_local", ts->psi6_local);
     ev_atable_num(s, "psi6_global", ts->psi6_global);
     if (full) {

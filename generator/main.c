@@ -375,6 +375,7 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
         if (!st) st = ev_h5_attr_write_int(f, "target_attempts", (int64_t)tl->n);
         if (!st) st = ev_h5_attr_write_int(f, "target_reached", tl->reached);
     }
+    if (!st) st = ev_integrate_describe(f);
     ev_tissue_free(w);
     if (st) {
         ev_h5out_abort(out);

@@ -10,14 +10,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { KIND_NUM, KIND_INT, KIND_STR };
+enum { KIND_NUM, KIND_INT, KIND_STR, KIND_NMAP };
 
 typedef struct {
     char *key;
     int kind;
     double num;
     int64_t i;
-    char *str;
+    char *str;   /* KIND_STR; KIND_NMAP: its text form */
+    int nmap;    /* KIND_NMAP: entries */
+    int *map_n;  /* [nmap] */
+    double *map_v;
 } scalar;
 
 typedef struct {
@@ -57,6 +60,8 @@ void ev_atable_free(ev_atable_section *s)
     for (int i = 0; i < s->nsc; i++) {
         free(s->sc[i].key);
         free(s->sc[i].str);
+        free(s->sc[i].map_n);
+        free(s->sc[i].map_v);
     }
     for (int i = 0; i < s->ntb; i++) {
         for (int c = 0; c < s->tb[i].ncol; c++) {
@@ -83,7 +88,12 @@ static scalar *slot(ev_atable_section *s, const char *key)
     for (int i = 0; i < s->nsc; i++)
         if (strcmp(s->sc[i].key, key) == 0) {
             free(s->sc[i].str);
+            free(s->sc[i].map_n);
+            free(s->sc[i].map_v);
             s->sc[i].str = NULL;
+            s->sc[i].map_n = NULL;
+            s->sc[i].map_v = NULL;
+            s->sc[i].nmap = 0;
             return &s->sc[i];
         }
     if (s->nsc == s->capsc) {
@@ -126,6 +136,26 @@ int ev_atable_str(ev_atable_section *s, const char *key, const char *v)
     x->kind = KIND_STR;
     x->str = strdup(v ? v : "");
     return x->str ? EV_OK : ev_error_set(EV_ENOMEM, "out of memory");
+}
+
+int ev_atable_nmap(ev_atable_section *s, const char *key, int lo, int hi, const double *v)
+{
+    scalar *x = slot(s, key);
+    if (!x) return ev_error_set(EV_ENOMEM, "out of memory");
+    x->kind = KIND_NMAP;
+    size_t m = hi >= lo ? (size_t)(hi - lo + 1) : 0, cap = 32 * m + 1, k = 0;
+    x->map_n = malloc((m + 1) * sizeof *x->map_n);
+    x->map_v = malloc((m + 1) * sizeof *x->map_v);
+    x->str = malloc(cap);
+    if (!x->map_n || !x->map_v || !x->str) return ev_error_set(EV_ENOMEM, "out of memory");
+    x->str[0] = '\0';
+    for (int n = lo; n <= hi; n++) {
+        if (isnan(v[n])) continue;
+        x->map_n[x->nmap] = n;
+        x->map_v[x->nmap++] = v[n];
+        k += (size_t)snprintf(x->str + k, cap - k, "%s%d:%.6g", k ? " " : "", n, v[n]);
+    }
+    return EV_OK;
 }
 
 int ev_atable_strf(ev_atable_section *s, const char *key, const char *fmt, ...)
@@ -211,7 +241,8 @@ int ev_atable_get_num(const ev_atable_section *s, const char *key, double *v)
 const char *ev_atable_get_str(const ev_atable_section *s, const char *key)
 {
     for (int i = 0; i < s->nsc; i++)
-        if (strcmp(s->sc[i].key, key) == 0) return s->sc[i].kind == KIND_STR ? s->sc[i].str : NULL;
+        if (strcmp(s->sc[i].key, key) == 0)
+            return s->sc[i].kind == KIND_STR || s->sc[i].kind == KIND_NMAP ? s->sc[i].str : NULL;
     return NULL;
 }
 
@@ -265,7 +296,14 @@ int ev_atable_write_json(FILE *f, const ev_atable_section *s, const char *ind)
         fputs(": ", f);
         if (x->kind == KIND_NUM) json_num(f, x->num);
         else if (x->kind == KIND_INT) fprintf(f, "%lld", (long long)x->i);
-        else json_str(f, x->str);
+        else if (x->kind == KIND_NMAP) {
+            fputc('{', f);
+            for (int k = 0; k < x->nmap; k++) {
+                fprintf(f, "%s\"%d\": ", k ? ", " : "", x->map_n[k]);
+                json_num(f, x->map_v[k]);
+            }
+            fputc('}', f);
+        } else json_str(f, x->str);
         sep = ",\n";
     }
     if (s->ntb) {
@@ -303,6 +341,156 @@ static hid_t make_group(hid_t loc, const char *name)
     hid_t g = H5Gcreate2(loc, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
     H5Pclose(gcpl);
     return g;
+}
+
+/* Units and descriptions of the table columns written to HDF5 (docs/FORMAT-analysis.md): tables
+ * is a space-separated list of the tables the entry applies to; integer columns (counts, flags,
+ * indices) are stored as int64. Every column written must have an entry. */
+typedef struct {
+    const char *tables, *column, *units, *description;
+    int integer;
+} col_desc;
+
+#define HIST_AREA "hist_area step_hist_area"
+#define HIST_ONE "hist_shape step_hist_p"
+#define HISTS "hist_area hist_perimeter hist_shape step_hist_area step_hist_p"
+#define SIDED "sidedness input_sidedness"
+static const col_desc col_descs[] = {
+    {SIDED, "n", "", "number of sides (rows n_min..n_max)", 1},
+    {SIDED, "count", "", "cells with n sides", 1},
+    {SIDED, "P", "1", "fraction P(n) of cells with n sides", 0},
+    {SIDED, "lewis_area", "V0^(2/3)", "mean area of the n-sided cells (Lewis's law); NaN where no cell", 0},
+    {SIDED, "lewis_area_sd", "V0^(2/3)", "standard deviation of the n-sided cells' areas; NaN where no cell", 0},
+    {SIDED, "aboav_m", "1", "mean number of sides of the neighbours of n-sided cells, m(n) (Aboav-Weaire)", 0},
+    {HIST_AREA, "lower", "V0^(2/3)", "lower edge of the area bin", 0},
+    {HIST_AREA, "upper", "V0^(2/3)", "upper edge of the area bin", 0},
+    {HIST_AREA, "density", "V0^(-2/3)", "count / (nc width): probability density of the area", 0},
+    {"hist_perimeter", "lower", "V0^(1/3)", "lower edge of the perimeter bin", 0},
+    {"hist_perimeter", "upper", "V0^(1/3)", "upper edge of the perimeter bin", 0},
+    {"hist_perimeter", "density", "V0^(-1/3)", "count / (nc width): probability density of the perimeter", 0},
+    {HIST_ONE, "lower", "1", "lower edge of the shape-index bin", 0},
+    {HIST_ONE, "upper", "1", "upper edge of the shape-index bin", 0},
+    {HIST_ONE, "density", "1", "count / (nc width): probability density of the shape index", 0},
+    {HISTS, "count", "", "cells in the bin", 1},
+    {"structure_factor", "k", "V0^(-1/3)", "mean |k| of the radial bin", 0},
+    {"structure_factor", "S", "1", "structure factor S(k) of the cell centroids, bin mean", 0},
+    {"structure_factor", "count", "", "wave vectors in the radial bin", 1},
+    {"cells", "n", "", "number of sides of the cell", 1},
+    {"cells", "area", "V0^(2/3)", "cell area", 0},
+    {"cells", "perimeter", "V0^(1/3)", "cell perimeter", 0},
+    {"cells", "shape", "1", "shape index P / sqrt(A) of the cell", 0},
+    {"cells", "psi6", "1", "local hexatic order |psi6| of the cell", 0},
+    {"cells", "cx", "V0^(1/3)", "area centroid x, in [0, Lx)", 0},
+    {"cells", "cy", "V0^(1/3)", "area centroid y, in [0, Ly)", 0},
+    {"steps", "row", "", "row of the state in the sweep file", 1},
+    {"steps", "control", "1", "the swept value (xi, p0 or gamma)", 0},
+    {"steps", "xi", "1", "aspect ratio xi of the state", 0},
+    {"steps", "p0", "1", "preferred renormalized perimeter p0 of the state", 0},
+    {"steps", "mean_p", "1", "shape index <p> of the state", 0},
+    {"steps", "dev_mean", "1", "|<p> - p0|", 0},
+    {"steps", "dev_max", "1", "max_k |p_k - p0|", 0},
+    {"steps", "converged", "", "1 converged, 0 not (never classified)", 1},
+    {"steps", "compatible", "", "1 compatible (dev_mean < threshold), 0 not, -1 not classified (unconverged)", 1},
+    {"steps", "all_match", "", "1 every cell matches p0 (dev_max < threshold), 0 not, -1 not classified", 1},
+    {"steps", "refined", "", "1: state added by --refine bisection, 0: a sweep step", 1},
+    {"steps", "energy", "kS V0^(4/3)", "total energy W of the state", 0},
+    {"steps", "energy_cell", "kS V0^(4/3)", "energy per cell W/nc", 0},
+    {"steps", "F", "kS V0^(4/3)", "mean-field rigid energy per cell F(xi); NaN without S0", 0},
+    {"steps", "W_floppy", "kS V0^(4/3)", "floppy-phase energy per cell W_floppy(xi); NaN without S0", 0},
+    {"steps", "max_force", "kS V0", "largest force at the end of the relaxation; NaN when absent", 0},
+    {"steps", "collapsed_sides", "", "sides at zero length, resolved as vertices of degree 4", 1},
+    {"steps", "status", "", "outcome code: 0 converged, 1 with collapsed sides, 2 critical, 3 capped", 1},
+    {"boundary", "xi", "1", "aspect ratio xi = 0.2, 0.21, ..., 3.0", 0},
+    {"boundary", "S0_gamma0", "1", "phase boundary S0(xi) of Eq. 7 from q_ref at gamma = 0", 0},
+    {"boundary", "S0_gamma", "1", "phase boundary S0(xi) of Eq. 7 from q_ref at the file's gamma", 0},
+    {"files", "index", "", "input file's position in the argument list", 1},
+    {"files", "nc", "", "number of cells", 1},
+    {"files", "d", "1", "disorder d = 1 - f6 (a sweep: of its /input)", 0},
+    {"files", "mean_n", "1", "mean number of sides <n>", 0},
+    {"files", "psi6_global", "1", "global hexatic order |<psi6>|", 0},
+    {"files", "n_rows", "", "states in the sweep; NaN for a tissue", 0},
+    {"files", "S0", "1", "preferred surface area S0 of the sweep; NaN when absent", 0},
+    {"files", "gamma", "1", "lateral tension gamma of the sweep; NaN when absent", 0},
+    {"files", "free_box", "", "1 free box, 0 fixed, -1 absent; NaN for a tissue", 0},
+    {"files", "q_min", "1", "smallest <p> over converged incompatible steps", 0},
+    {"files", "q_min_control", "1", "control value of the q_min step", 0},
+    {"files", "q_star", "1", "lowest p0 of the all-matching run reaching the highest p0", 0},
+    {"files", "q_star_lower", "1", "p0 of the step below q*", 0},
+    {"files", "q_star_err", "1", "bracket width of q*", 0},
+    {"files", "q_star_extrap", "1", "zero of the line through dev_max of the two steps below q*", 0},
+    {"files", "xi_star", "1", "xi* = q_ref/4", 0},
+    {"files", "S0_star", "1", "S0* = 3 2^(-1/3) q_ref^(2/3)", 0},
+    {"files", "xi_minus", "1", "first compatible xi of the longest compatible run", 0},
+    {"files", "xi_minus_est", "1", "estimate of the lower window edge xi-", 0},
+    {"files", "xi_minus_err", "1", "half the bracket of xi-", 0},
+    {"files", "xi_plus", "1", "last compatible xi of the longest compatible run", 0},
+    {"files", "xi_plus_est", "1", "estimate of the upper window edge xi+", 0},
+    {"files", "xi_plus_err", "1", "half the bracket of xi+", 0},
+    {"files", "theory_xi_minus_qref", "1", "xi- of Eq. 7 from q_ref", 0},
+    {"files", "theory_xi_plus_qref", "1", "xi+ of Eq. 7 from q_ref", 0},
+    {"files", "theory_xi_minus_q6", "1", "xi- of Eq. 7 from q6", 0},
+    {"files", "theory_xi_plus_q6", "1", "xi+ of Eq. 7 from q6", 0},
+    {"files", "n_unconverged", "", "unconverged states of the sweep; NaN for a tissue", 0},
+    {"files", "sk_peak_k", "V0^(-1/3)", "|k| of the structure factor's peak", 0},
+    {"files", "shape_mean", "1", "mean shape index P / sqrt(A)", 0},
+    {"files", "file", "", "input file name", 0},
+    {"files", "schema", "", "input file's schema", 0},
+    {"files", "model", "", "sweep model (vae | projected); empty for a tissue", 0},
+    {"files", "control", "", "sweep control (xi | p0 | gamma); empty for a tissue", 0},
+    {"window susceptibility", "S0", "1", "preferred surface area S0 of the group", 0},
+    {"window susceptibility", "T", "1", "T = S0 - S0*(q, gamma = 0)", 0},
+    {"window", "xi_minus", "1", "lower window edge xi- (estimate)", 0},
+    {"window", "xi_plus", "1", "upper window edge xi+ (estimate)", 0},
+    {"window", "Xi_minus", "1", "Xi- = xi* - xi-", 0},
+    {"window", "Xi_minus_err", "1", "half bracket of Xi-", 0},
+    {"window", "Xi_plus", "1", "Xi+ = xi+ - xi*", 0},
+    {"window", "Xi_plus_err", "1", "half bracket of Xi+", 0},
+    {"window", "Xi_half", "1", "half width (xi+ - xi-)/2", 0},
+    {"window", "Xi_half_err", "1", "half bracket of the half width", 0},
+    {"susceptibility", "n", "", "equilibrium states in the group", 1},
+    {"susceptibility", "chi", "1", "susceptibility chi = dxi/dgamma (T > 0: mean of the two branches)", 0},
+    {"susceptibility", "chi_err", "1", "standard error of chi", 0},
+    {"susceptibility", "chi_gamma_pos", "1", "chi of the gamma > 0 branch", 0},
+    {"susceptibility", "chi_gamma_neg", "1", "chi of the gamma < 0 branch", 0},
+    {"susceptibility", "chi_T", "1", "chi |T|", 0},
+    {"susceptibility", "theory_chi", "1", "mean-field chi", 0},
+};
+
+static const col_desc *find_desc(const char *tab, const char *col)
+{
+    size_t lt = strlen(tab);
+    for (size_t i = 0; i < sizeof col_descs / sizeof col_descs[0]; i++) {
+        if (strcmp(col_descs[i].column, col) != 0) continue;
+        for (const char *p = col_descs[i].tables; (p = strstr(p, tab)) != NULL; p += lt)
+            if ((p == col_descs[i].tables || p[-1] == ' ') && (p[lt] == ' ' || p[lt] == '\0')) return &col_descs[i];
+    }
+    return NULL;
+}
+
+/* Write the column: an integer column as int64 when every value is a finite integer (else,
+ * defensively, float64), then its units and description. */
+static int write_column(hid_t tg, const table *t, int c, const col_desc *cd)
+{
+    hsize_t dims[1] = {(hsize_t)t->nrow};
+    int st;
+    int as_int = cd->integer;
+    for (size_t r = 0; r < t->nrow && as_int; r++)
+        as_int = isfinite(t->cols[c][r]) && t->cols[c][r] == (double)(int64_t)t->cols[c][r];
+    if (as_int) {
+        int64_t *v = malloc((t->nrow + 1) * sizeof *v);
+        if (!v) return ev_error_set(EV_ENOMEM, "out of memory");
+        for (size_t r = 0; r < t->nrow; r++) v[r] = (int64_t)t->cols[c][r];
+        st = ev_h5_write_int64(tg, t->names[c], 1, dims, v);
+        free(v);
+    } else {
+        st = ev_h5_write_double(tg, t->names[c], 1, dims, t->cols[c]);
+    }
+    if (st) return st;
+    hid_t d = H5Dopen2(tg, t->names[c], H5P_DEFAULT);
+    if (d < 0) return ev_error_set(EV_EIO, "cannot open dataset %s", t->names[c]);
+    st = ev_h5_describe(d, cd->units, cd->description);
+    H5Dclose(d);
+    return st;
 }
 
 /* A [n] dataset of variable-length UTF-8 strings (what h5py reads as str). */
@@ -345,10 +533,21 @@ int ev_atable_write_h5(hid_t loc, const char *group, const ev_atable_section *s)
             st = ev_error_set(EV_EIO, "cannot create group %s/%s", group, t->name);
             break;
         }
-        hsize_t dims[1] = {(hsize_t)t->nrow};
-        for (int c = 0; c < t->ncol && !st; c++)
-            st = t->strs[c] ? write_strings(tg, t->names[c], t->nrow, t->strs[c])
-                            : ev_h5_write_double(tg, t->names[c], 1, dims, t->cols[c]);
+        for (int c = 0; c < t->ncol && !st; c++) {
+            const col_desc *cd = find_desc(t->name, t->names[c]);
+            if (!cd) {
+                st = ev_error_set(EV_EINVAL, "column %s of table %s has no description (core/analyze/atable.c)",
+                                  t->names[c], t->name);
+            } else if (t->strs[c]) {
+                st = write_strings(tg, t->names[c], t->nrow, t->strs[c]);
+                hid_t d = st ? H5I_INVALID_HID : H5Dopen2(tg, t->names[c], H5P_DEFAULT);
+                if (!st && d < 0) st = ev_error_set(EV_EIO, "cannot open dataset %s", t->names[c]);
+                if (!st) st = ev_h5_describe(d, cd->units, cd->description);
+                if (d >= 0) H5Dclose(d);
+            } else {
+                st = write_column(tg, t, c, cd);
+            }
+        }
         H5Gclose(tg);
     }
     H5Gclose(g);

@@ -6,12 +6,14 @@
  * length). Writers:
  *   text  "key: value" lines, scalars only (numbers with %.10g);
  *   JSON  {"key": value, ..., "tables": {"name": {"col": [..], ..}}};
- *   HDF5  a group: scalars as attributes, table T as group T with one float64
- *         dataset per column (shape [nrows]);
+ *   HDF5  a group: scalars as attributes, table T as group T with one dataset per
+ *         column (shape [nrows]; float64, int64 for counts, flags and indices);
  *   TSV   one file <dir>/<prefix><table>.tsv per table (header line of column
  *         names, then rows) and <dir>/<prefix>summary.tsv (key<TAB>value).
  * String columns: HDF5 variable-length UTF-8 datasets, JSON strings, TSV text.
  * Non-finite numbers are written as nan/inf in text and TSV, null in JSON.
+ * HDF5 datasets carry `units` and `description` attributes (a table in atable.c); counts,
+ * flags and indices are int64 datasets.
  * Ownership: a section owns copies of everything added to it. */
 #ifndef EV_ATABLE_H
 #define EV_ATABLE_H
@@ -30,6 +32,10 @@ const char *ev_atable_name(const ev_atable_section *s);
 int ev_atable_num(ev_atable_section *s, const char *key, double v);
 int ev_atable_int(ev_atable_section *s, const char *key, int64_t v);
 int ev_atable_str(ev_atable_section *s, const char *key, const char *v);
+/* A distribution over the integers n = lo..hi, v indexed by n (v[lo..hi]; NaN entries left out),
+ * such as P(n): JSON an object {"n": value, ...}; text, TSV and HDF5 the string "n:value ..."
+ * (%.6g), which ev_atable_get_str returns. */
+int ev_atable_nmap(ev_atable_section *s, const char *key, int lo, int hi, const double *v);
 int ev_atable_strf(ev_atable_section *s, const char *key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* Table with ncol columns of nrow values: cols[c][r]; names[c]. */

@@ -11,6 +11,10 @@
 /* Write /history (time, sigma, energy, d, t1_count, each [nhist]) under loc. */
 int ev_integrate_write_history(hid_t loc, const ev_integrate *g);
 
+/* Write the units and description attributes of the generator's datasets present under loc
+ * (/history, /target, /checkpoint; the tissue's own are written with it). */
+int ev_integrate_describe(hid_t loc);
+
 /* Complete state for a bit-exact resume: tissue with its derived edge arrays
  * (edge numbering and orientation matter), tensions, generator state,
  * counters, parameters and history, under loc. */

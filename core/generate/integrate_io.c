@@ -10,6 +10,35 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The generator's datasets beside the tissue: units and descriptions (docs/FORMAT-generator.md).
+ * The 2D APE model's time, tensions and energy are in its own dimensionless units ("1"). */
+static const ev_h5_desc generator_desc[] = {
+    {"history/time", "1", "time t of the sample (before the step's update)"},
+    {"history/sigma", "1", "OU fluctuation amplitude sigma(t)"},
+    {"history/energy", "1", "APE energy E at time t, including the line-tension term sum_j dgamma_j l_j"},
+    {"history/d", "1", "disorder d = 1 - f6 at time t"},
+    {"history/t1_count", "", "cumulative T1 count up to t"},
+    {"target/quench_rate", "1", "--target-d attempt: quench rate r_q (inf = instantaneous)"},
+    {"target/quench_seed", "", "--target-d attempt: generator seed at the quench (-1: stream continued from the melt)"},
+    {"target/d", "1", "--target-d attempt: d = 1 - f6 of its sample (NaN: not relaxed)"},
+    {"target/quadrilaterals", "", "--target-d attempt: four-sided cells of its sample (-1: not relaxed)"},
+    {"target/quadrilaterals_quench", "", "--target-d attempt: four-sided cells at the end of its quench"},
+    {"target/min_side", "V0^(1/3)", "--target-d attempt: its sample's shortest side (NaN: not relaxed)"},
+    {"checkpoint/argv", "", "the run's command line, NUL-separated"},
+    {"checkpoint/edge_v", "", "running edge numbering: tail and head vertex of each edge [ne,2]"},
+    {"checkpoint/edge_c", "", "running edge numbering: left and right cell of each edge [ne,2]"},
+    {"checkpoint/cell_e", "", "edge of each cell side [nc,32], -1 padded"},
+    {"checkpoint/vert_e", "", "edges at each vertex [nv,16], -1 padded"},
+    {"checkpoint/vert_deg", "", "degree of each vertex"},
+    {"checkpoint/tension", "1", "OU line tension dgamma_e of each edge"},
+    {"checkpoint/rng_state", "", "the random generator's state bytes"},
+};
+
+int ev_integrate_describe(hid_t loc)
+{
+    return ev_h5_describe_table(loc, generator_desc, sizeof generator_desc / sizeof generator_desc[0]);
+}
+
 int ev_integrate_write_history(hid_t loc, const ev_integrate *g)
 {
     hsize_t n = g->nhist;
@@ -77,6 +106,7 @@ int ev_integrate_write_checkpoint(hid_t loc, const ev_integrate *g)
         st = ev_h5_write_uint8(loc, "checkpoint/rng_state", 1, dims, rstate);
     }
     if (!st) st = ev_integrate_write_history(loc, g);
+    if (!st) st = ev_integrate_describe(loc);
     free(buf);
     if (st) return st;
     hid_t c = H5Gopen2(loc, "checkpoint", H5P_DEFAULT);

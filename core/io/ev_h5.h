@@ -55,6 +55,22 @@ int ev_h5_write_int32(hid_t loc, const char *name, int rank, const hsize_t *dims
 int ev_h5_write_int64(hid_t loc, const char *name, int rank, const hsize_t *dims, const int64_t *data);
 int ev_h5_write_uint8(hid_t loc, const char *name, int rank, const hsize_t *dims, const uint8_t *data);
 
+/* Self-description of a dataset (docs/FORMAT*.md): the string attributes `units` and
+ * `description`. Units: "V0^(1/3)" lengths, "V0^(2/3)" areas, "V0" volumes, "kS V0^(4/3)"
+ * energies, "kS V0" forces, "1" dimensionless numbers, "" counts, flags, codes and indices. */
+int ev_h5_describe(hid_t dset, const char *units, const char *description);
+
+/* One entry of a file type's description table: name is the dataset's path under the location
+ * the table is applied to. */
+typedef struct ev_h5_desc {
+    const char *name;
+    const char *units;
+    const char *description;
+} ev_h5_desc;
+
+/* Describe every dataset of table[0..n) that exists under loc; absent ones are skipped. */
+int ev_h5_describe_table(hid_t loc, const ev_h5_desc *table, size_t n);
+
 /* 1 if loc has a link called name (any depth), 0 otherwise. */
 int ev_h5_exists(hid_t loc, const char *name);
 

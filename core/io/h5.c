@@ -261,6 +261,26 @@ int ev_h5_exists(hid_t loc, const char *name)
     return 1;
 }
 
+int ev_h5_describe(hid_t dset, const char *units, const char *description)
+{
+    int st = ev_h5_attr_write_string(dset, "units", units);
+    if (!st) st = ev_h5_attr_write_string(dset, "description", description);
+    return st;
+}
+
+int ev_h5_describe_table(hid_t loc, const ev_h5_desc *table, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (!ev_h5_exists(loc, table[i].name)) continue;
+        hid_t d = H5Dopen2(loc, table[i].name, H5P_DEFAULT);
+        if (d < 0) return ev_error_set(EV_EIO, "cannot open dataset %s", table[i].name);
+        int st = ev_h5_describe(d, table[i].units, table[i].description);
+        H5Dclose(d);
+        if (st) return ev_error_prefix(st, "%s", table[i].name);
+    }
+    return EV_OK;
+}
+
 /* Create missing parent groups of name (without timestamps). */
 static int make_parents(hid_t loc, const char *name)
 {

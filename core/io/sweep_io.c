@@ -5,6 +5,7 @@
 #include "ev_h5.h"
 #include "ev_tissue_io.h"
 
+#include <hdf5_hl.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -30,6 +31,58 @@ static int write_block(hid_t loc, const char *name, const ev_sweep *s, size_t of
     }
     int st = ev_h5_write_double(loc, name, rank, dims, buf);
     free(buf);
+    return st;
+}
+
+/* The sweep datasets' units and descriptions (docs/FORMAT-sweep.md); every one but control has
+ * one row per state, tied to sweep/control as its dimension scale (axis 0). */
+static const ev_h5_desc sweep_desc[] = {
+    {"sweep/control", "1", "the swept value, one row per relaxed state (root attribute control names it: xi, p0 or gamma)"},
+    {"sweep/xi", "1", "nominal aspect ratio (box area/N)^(3/2) (3D); projected: the xi that set p0; NaN in a p0 sweep"},
+    {"sweep/p0", "1", "preferred renormalized perimeter: Eq. 5 from (xi, S0, gamma), or the swept p0"},
+    {"sweep/energy", "kS V0^(4/3)", "total 3D energy W (projected: (w + N w0)/A, A = xi^(2/3); NaN in a p0 sweep)"},
+    {"sweep/w", "kS V0^(4/3)", "projected energy w = sum_k [kA (A_k-1)^2 + (P_k-p0)^2]; 3D runs: A W - N w0, A = box area/N"},
+    {"sweep/mean_p", "1", "shape index <p> = <P_k / sqrt(A)>, A = box area/N, apical perimeters"},
+    {"sweep/box", "V0^(1/3)", "Lx, Ly of each state [n,2]"},
+    {"sweep/height", "V0^(1/3)", "prism height h (3D); projected: xi^(-2/3), NaN in a p0 sweep"},
+    {"sweep/converged", "", "1 when max force <= ftol was reached within max-steps (status 0 or 1), else 0"},
+    {"sweep/status", "", "outcome code: " EV_SWEEP_STATUS_CODES " (attribute codes)"},
+    {"sweep/lowest_curvature", "1",
+     "upper bound of the lowest Hessian eigenvalue over max|diag H|, for states tested for criticality; else NaN"},
+    {"sweep/saddle", "", "newton: 1 the converged state is a saddle, 0 a minimum, -1 not checked"},
+    {"sweep/max_force", "kS V0", "largest force at the end (vertex forces; height and box-scale forces over sqrt(nv))"},
+    {"sweep/xi_measured", "1", "sqrt(A)/h with A = box area/N (3D); projected: = xi"},
+    {"sweep/iterations", "", "minimizer iterations of this state"},
+    {"sweep/refined", "", "1: state added by --refine bisection, 0: a sweep step"},
+    {"sweep/collapsed_sides", "", "sides at zero length, resolved as vertices of degree 4"},
+    {"sweep/start_control", "1", "control value of the relaxed state this one started from; NaN: from the input tissue"},
+    {"sweep/cell_p", "1", "apical shape index P_k / sqrt(A) of each cell [n,nc]"},
+    {"sweep/cell_area", "V0^(2/3)", "apical in-plane area A_k of each cell [n,nc]"},
+    {"sweep/cell_volume", "V0", "volume V_k of each cell [n,nc] (3D); NaN in the projected model"},
+    {"sweep/position", "V0^(1/3)", "apical in-plane vertex positions, wrapped into the box [n,nv,2]"},
+    {"sweep/position_basal", "V0^(1/3)", "asymmetric runs: basal vertex positions [n,nv,2]"},
+    {"sweep/cell_p_basal", "1", "asymmetric runs: basal P_k / sqrt(A) [n,nc]"},
+    {"sweep/cell_q_apical", "1", "asymmetric runs: apical shape factor P / sqrt(A_apical,k) with the cell's own area [n,nc]"},
+    {"sweep/cell_q_basal", "1", "asymmetric runs: basal shape factor P / sqrt(A_basal,k) [n,nc]"},
+};
+#define N_SWEEP_DESC (sizeof sweep_desc / sizeof sweep_desc[0])
+
+/* Describe the sweep datasets and make sweep/control the dimension scale of every row dataset. */
+static int describe_sweep(hid_t loc)
+{
+    int st = ev_h5_describe_table(loc, sweep_desc, N_SWEEP_DESC);
+    if (st) return st;
+    hid_t ctl = H5Dopen2(loc, "sweep/control", H5P_DEFAULT);
+    if (ctl < 0) return ev_error_set(EV_EIO, "cannot open sweep/control");
+    if (H5DSset_scale(ctl, "control") < 0) st = ev_error_set(EV_EIO, "cannot make sweep/control a dimension scale");
+    for (size_t i = 1; i < N_SWEEP_DESC && !st; i++) {
+        if (!ev_h5_exists(loc, sweep_desc[i].name)) continue;
+        hid_t d = H5Dopen2(loc, sweep_desc[i].name, H5P_DEFAULT);
+        if (d < 0 || H5DSattach_scale(d, ctl, 0) < 0)
+            st = ev_error_set(EV_EIO, "cannot attach sweep/control to %s", sweep_desc[i].name);
+        if (d >= 0) H5Dclose(d);
+    }
+    H5Dclose(ctl);
     return st;
 }
 
@@ -99,6 +152,7 @@ int ev_sweep_write(hid_t loc, const ev_sweep *s)
             goto done;
         if ((st = write_block(loc, "sweep/cell_q_basal", s, offsetof(ev_sweep_row, cell_q_basal), nc, 2, dc))) goto done;
     }
+    st = describe_sweep(loc);
 done:
     free(buf);
     free(ib);

@@ -8,6 +8,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The tissue datasets' units and descriptions (docs/FORMAT.md). */
+static const ev_h5_desc tissue_desc[] = {
+    {"box", "V0^(1/3)", "Lx, Ly of the periodic rectangle"},
+    {"vertices/position", "V0^(1/3)", "in-plane (apical) vertex positions [nv,2]"},
+    {"vertices/position_basal", "V0^(1/3)", "basal vertex positions [nv,2] of an asymmetric 3D state"},
+    {"cells/offset", "", "cell c has the vertices cells/vertex[offset[c] : offset[c+1]] [nc+1]"},
+    {"cells/vertex", "", "vertex indices of each cell, counter-clockwise, cell after cell"},
+};
+
 int ev_tissue_write(hid_t loc, const ev_tissue *t)
 {
     int st;
@@ -32,6 +41,7 @@ int ev_tissue_write(hid_t loc, const ev_tissue *t)
     if (!st) st = ev_h5_write_int32(loc, "cells/vertex", 1, dvx, vx);
     free(off);
     free(vx);
+    if (!st) st = ev_h5_describe_table(loc, tissue_desc, sizeof tissue_desc / sizeof tissue_desc[0]);
     if (st) return st;
     if (!isnan(t->height)) {
         hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);

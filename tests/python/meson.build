@@ -13,3 +13,8 @@ foreach name, case : python_cases
     env : test_env, suite : 'python', timeout : 300,
     depends : [epivae_analyze, relax3d_exe, epivae_generate])
 endforeach
+# Self-describing datasets: units, descriptions, integer types, dimension scales, P_n in --json.
+test('python-describe', find_program('/usr/bin/python3'),
+  args : [files('test_describe.py'), analysis_write_fixtures.full_path()],
+  env : test_env, suite : 'python', timeout : 300,
+  depends : [epivae_analyze, relax3d_exe, epivae_generate, analysis_write_fixtures])
