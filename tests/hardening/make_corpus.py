@@ -44,11 +44,15 @@ def save(path, data, attrs, drop=(), override=None):
     """Write data/attrs with h5py (a foreign writer), applying changes."""
     override = override or {}
     with h5py.File(path, "w") as f:
+        on_data = []  # attributes of datasets (units, description, ...): set once those exist
         for k, v in attrs.items():
             if k in drop:
                 continue
             if "@" in k:
                 obj, a = k.split("@", 1)
+                if obj in data:
+                    on_data.append((obj, a, v))
+                    continue
                 grp = f.require_group(obj)
                 grp.attrs[a] = v
             else:
@@ -61,6 +65,9 @@ def save(path, data, attrs, drop=(), override=None):
                 v(f, k)
             else:
                 f[k] = v
+        for obj, a, v in on_data:
+            if obj in f and isinstance(f[obj], h5py.Dataset):
+                f[obj].attrs[a] = v
         for k, v in override.items():
             if k not in data and k.startswith("attr:"):
                 f.attrs[k[5:]] = v
