@@ -40,6 +40,8 @@ static const char usage_text[] =
     "  --t1-length F        new edge length = F x threshold, F > 1 (1.5)\n"
     "  --t1-tension RULE    new edge's tension: redraw (fresh N(0, sigma(t)^2); default)\n"
     "                       | zero | keep | negate\n"
+    "  --t1-log             write every T1 to /t1_events: time, edge, the four cells,\n"
+    "                       new length (default: counts only)\n"
     "Target disorder:\n"
     "  --target-d D         melt once, then vary quench rate and quench seed until\n"
     "                       |d - D| <= tolerance (exit 3 with the closest sample if not)\n"
@@ -80,6 +82,7 @@ typedef struct config {
     const char *out, *checkpoint, *resume;
     double ck_interval;
     int progress, quiet;
+    int t1_log; /* --t1-log: write /t1_events */
     /* which options were given explicitly */
     int set_rate;
 } config;
@@ -162,6 +165,11 @@ static void parse(int argc, char **argv, config *c, int resume_only)
         }
         if (strcmp(a, "--progress") == 0) { c->progress = 1; continue; }
         if (strcmp(a, "--quiet") == 0) { c->quiet = 1; continue; }
+        if (strcmp(a, "--t1-log") == 0) {
+            if (resume_only) bad("--t1-log cannot be combined with --resume (the checkpoint holds every parameter)");
+            c->t1_log = 1;
+            continue;
+        }
         static const char *const with_value[] = {
             "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
             "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
@@ -363,6 +371,7 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
         if (!st) st = ev_h5_attr_write_int(f, "steps", g->step);
         if (!st) st = ev_h5_attr_write_double(f, "final_time", ev_integrate_time(g));
         if (!st) st = ev_integrate_write_history(f, g);
+        if (!st && g->log_t1) st = ev_integrate_write_t1_log(f, g);
     }
     if (!st && tl) {
         hsize_t n = tl->n;
@@ -715,6 +724,7 @@ int main(int argc, char **argv)
     if (!g) {
         if (!(lattice = ev_tissue_hex_lattice(c.nx, c.ny))) goto fail;
         if (!(g = ev_integrate_alloc(lattice, &c.par))) goto fail;
+        g->log_t1 = c.t1_log;
     }
     if (!isnan(c.target_d)) {
         static target_log tl;

@@ -30,6 +30,7 @@
 
 #include "ev_ape.h"
 #include "ev_ou.h"
+#include "ev_t1.h"
 #include "ev_tissue.h"
 
 #include <stdint.h>
@@ -66,6 +67,12 @@ void ev_integrate_params_default(ev_integrate_params *p);
 /* EV_EINVAL + message when a parameter is out of range. */
 int ev_integrate_params_check(const ev_integrate_params *p);
 
+/* One entry of the T1 log: when (the time of the step, before its update) and what. */
+typedef struct ev_integrate_t1 {
+    double time;
+    ev_t1_event ev;
+} ev_integrate_t1;
+
 typedef struct ev_integrate {
     ev_integrate_params par;
     ev_tissue *t;          /* owned copy, edges built */
@@ -83,6 +90,10 @@ typedef struct ev_integrate {
     size_t nhist, hist_cap;
     double *h_time, *h_sigma, *h_energy, *h_d;
     int64_t *h_t1;
+    /* the T1 log: with log_t1 = 1 (set before the first step) every T1 performed, in order */
+    int log_t1;
+    size_t n_t1log, t1log_cap;
+    ev_integrate_t1 *t1log;
 } ev_integrate;
 
 /* Start the protocol from tissue t0 (copied; edges built and validated here),
@@ -102,7 +113,7 @@ double ev_integrate_time(const ev_integrate *g);
  * quench_seed) before the quench has started (EV_EINVAL otherwise). */
 int ev_integrate_set_quench(ev_integrate *g, double rate, int reseed, unsigned long quench_seed);
 
-/* One time step (the four stages above). EV_ENOMEM if the history cannot grow,
+/* One time step (the four stages above). EV_ENOMEM if the history or the T1 log cannot grow,
  * EV_ENOCONV if at a history sample the energy is not finite or a cell area
  * is not positive (dt beyond the stable range). */
 int ev_integrate_iterate(ev_integrate *g);

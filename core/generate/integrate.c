@@ -92,6 +92,7 @@ void ev_integrate_free(ev_integrate *g)
     free(g->h_energy);
     free(g->h_d);
     free(g->h_t1);
+    free(g->t1log);
     free(g);
 }
 
@@ -137,6 +138,7 @@ ev_integrate *ev_integrate_copy(const ev_integrate *g)
     c->shortlist = NULL;
     c->h_time = c->h_sigma = c->h_energy = c->h_d = NULL;
     c->h_t1 = NULL;
+    c->t1log = NULL;
     if (!(c->t = ev_tissue_copy(g->t)) || !(c->ou = ev_ou_copy(g->ou)) || alloc_scratch(c)) goto fail;
     c->hist_cap = g->nhist;
     c->h_time = dup_d(g->h_time, g->nhist);
@@ -146,6 +148,10 @@ ev_integrate *ev_integrate_copy(const ev_integrate *g)
     c->h_t1 = malloc((g->nhist + 1) * sizeof *c->h_t1);
     if (!c->h_time || !c->h_sigma || !c->h_energy || !c->h_d || !c->h_t1) goto fail;
     if (g->nhist) memcpy(c->h_t1, g->h_t1, g->nhist * sizeof *c->h_t1);
+    c->t1log_cap = g->n_t1log;
+    c->t1log = malloc((g->n_t1log + 1) * sizeof *c->t1log);
+    if (!c->t1log) goto fail;
+    if (g->n_t1log) memcpy(c->t1log, g->t1log, g->n_t1log * sizeof *c->t1log);
     return c;
 fail:
     ev_integrate_free(c);
@@ -206,6 +212,19 @@ static int history_push(ev_integrate *g, double energy, double sigma)
     return EV_OK;
 }
 
+static int t1log_push(ev_integrate *g, const ev_t1_event *ev)
+{
+    if (g->n_t1log == g->t1log_cap) {
+        size_t cap = g->t1log_cap ? 2 * g->t1log_cap : 256;
+        ev_integrate_t1 *a = realloc(g->t1log, cap * sizeof *a);
+        if (!a) return ev_error_set(EV_ENOMEM, "out of memory growing the T1 log");
+        g->t1log = a;
+        g->t1log_cap = cap;
+    }
+    g->t1log[g->n_t1log++] = (ev_integrate_t1){.time = ev_integrate_time(g), .ev = *ev};
+    return EV_OK;
+}
+
 /* Refresh the vectors of the edges at vertex v. */
 static void refresh_vertex_edges(ev_integrate *g, int v)
 {
@@ -227,11 +246,16 @@ static int do_t1s(ev_integrate *g, int nshort, double sigma)
         /* the four cells around e and its end points (labels kept by the T1) */
         int cells[4] = {t->edge_c[2 * e], t->edge_c[2 * e + 1], -1, -1};
         int verts[2] = {t->edge_v[2 * e], t->edge_v[2 * e + 1]};
-        if (ev_t1_apply(t, e, lnew) != EV_OK) {
+        ev_t1_event ev;
+        if (ev_t1_apply_event(t, e, lnew, g->log_t1 ? &ev : NULL) != EV_OK) {
             g->t1_refused++;
             continue;
         }
         g->t1_count++;
+        if (g->log_t1) {
+            int st = t1log_push(g, &ev);
+            if (st) return st;
+        }
         switch (g->par.t1_tension) {
         case EV_T1_TENSION_ZERO: g->ou->x[e] = 0.0; break;
         case EV_T1_TENSION_KEEP: break;

@@ -24,6 +24,13 @@ static const ev_h5_desc generator_desc[] = {
     {"target/quadrilaterals", "", "--target-d attempt: four-sided cells of its sample (-1: not relaxed)"},
     {"target/quadrilaterals_quench", "", "--target-d attempt: four-sided cells at the end of its quench"},
     {"target/min_side", "V0^(1/3)", "--target-d attempt: its sample's shortest side (NaN: not relaxed)"},
+    {"t1_events/time", "1", "--t1-log: time of the step at which the T1 happened, one row per T1 in order"},
+    {"t1_events/edge", "", "--t1-log: the edge that flipped, in the run's edge numbering (it keeps its index)"},
+    {"t1_events/vertices", "", "--t1-log: [n,2] the edge's end points (vertex indices, kept by the T1)"},
+    {"t1_events/cells", "",
+     "--t1-log: [n,4] the cells that lost their contact (left, right of the old edge), then those that gained it "
+     "(left, right of the new edge)"},
+    {"t1_events/length", "V0^(1/3)", "--t1-log: length of the new edge"},
     {"checkpoint/argv", "", "the run's command line, NUL-separated"},
     {"checkpoint/edge_v", "", "running edge numbering: tail and head vertex of each edge [ne,2]"},
     {"checkpoint/edge_c", "", "running edge numbering: left and right cell of each edge [ne,2]"},
@@ -47,6 +54,77 @@ int ev_integrate_write_history(hid_t loc, const ev_integrate *g)
     if (!st) st = ev_h5_write_double(loc, "history/energy", 1, &n, g->h_energy);
     if (!st) st = ev_h5_write_double(loc, "history/d", 1, &n, g->h_d);
     if (!st) st = ev_h5_write_int64(loc, "history/t1_count", 1, &n, g->h_t1);
+    return st;
+}
+
+int ev_integrate_write_t1_log(hid_t loc, const ev_integrate *g)
+{
+    size_t n = g->n_t1log;
+    double *tl = malloc((2 * n + 1) * sizeof *tl);
+    int32_t *ec = malloc((7 * n + 1) * sizeof *ec);
+    int st = (!tl || !ec) ? ev_error_set(EV_ENOMEM, "out of memory writing the T1 log") : EV_OK;
+    for (size_t i = 0; i < n && !st; i++) {
+        const ev_integrate_t1 *r = &g->t1log[i];
+        tl[i] = r->time;
+        tl[n + i] = r->ev.length;
+        ec[i] = r->ev.edge;
+        for (int k = 0; k < 4; k++) ec[n + 4 * i + (size_t)k] = r->ev.cells[k];
+        for (int k = 0; k < 2; k++) ec[5 * n + 2 * i + (size_t)k] = r->ev.vertices[k];
+    }
+    hsize_t d1[1] = {n}, d2[2] = {n, 2}, d4[2] = {n, 4};
+    if (!st) st = ev_h5_write_double(loc, "t1_events/time", 1, d1, tl);
+    if (!st) st = ev_h5_write_int32(loc, "t1_events/edge", 1, d1, ec);
+    if (!st) st = ev_h5_write_int32(loc, "t1_events/vertices", 2, d2, ec + 5 * n);
+    if (!st) st = ev_h5_write_int32(loc, "t1_events/cells", 2, d4, ec + n);
+    if (!st) st = ev_h5_write_double(loc, "t1_events/length", 1, d1, tl + n);
+    free(tl);
+    free(ec);
+    return st;
+}
+
+/* Read the T1 log of a checkpoint (present when the run logs T1s); indices checked against t. */
+static int read_t1_log(hid_t loc, ev_integrate *g)
+{
+    if (!ev_h5_exists(loc, "t1_events/time")) return EV_OK;
+    hsize_t dims[2];
+    double *tm = NULL, *len = NULL;
+    int64_t *ed = NULL, *ce = NULL, *ve = NULL;
+    int st = ev_h5_read_double(loc, "t1_events/time", 1, dims, &tm);
+    size_t n = st ? 0 : (size_t)dims[0];
+    if (!st && !(st = ev_h5_read_double(loc, "t1_events/length", 1, dims, &len)) && dims[0] != n)
+        st = ev_error_set(EV_EFORMAT, "t1_events/length has %llu rows, t1_events/time %zu", (unsigned long long)dims[0], n);
+    if (!st && !(st = ev_h5_read_int64(loc, "t1_events/edge", 1, dims, &ed)) && dims[0] != n)
+        st = ev_error_set(EV_EFORMAT, "t1_events/edge has %llu rows, t1_events/time %zu", (unsigned long long)dims[0], n);
+    if (!st && !(st = ev_h5_read_int64(loc, "t1_events/cells", 2, dims, &ce)) && (dims[0] != n || dims[1] != 4))
+        st = ev_error_set(EV_EFORMAT, "t1_events/cells is not [%zu,4]", n);
+    if (!st && !(st = ev_h5_read_int64(loc, "t1_events/vertices", 2, dims, &ve)) && (dims[0] != n || dims[1] != 2))
+        st = ev_error_set(EV_EFORMAT, "t1_events/vertices is not [%zu,2]", n);
+    if (!st && !(g->t1log = malloc((n + 1) * sizeof *g->t1log))) st = ev_error_set(EV_ENOMEM, "out of memory");
+    for (size_t i = 0; i < n && !st; i++) {
+        ev_integrate_t1 *r = &g->t1log[i];
+        if (ed[i] < 0 || ed[i] >= g->t->ne) st = ev_error_set(EV_EFORMAT, "t1_events/edge row %zu out of range", i);
+        for (int k = 0; k < 4 && !st; k++)
+            if (ce[4 * i + (size_t)k] < 0 || ce[4 * i + (size_t)k] >= g->t->nc)
+                st = ev_error_set(EV_EFORMAT, "t1_events/cells row %zu out of range", i);
+        for (int k = 0; k < 2 && !st; k++)
+            if (ve[2 * i + (size_t)k] < 0 || ve[2 * i + (size_t)k] >= g->t->nv)
+                st = ev_error_set(EV_EFORMAT, "t1_events/vertices row %zu out of range", i);
+        if (st) break;
+        r->time = tm[i];
+        r->ev.edge = (int)ed[i];
+        for (int k = 0; k < 4; k++) r->ev.cells[k] = (int)ce[4 * i + (size_t)k];
+        for (int k = 0; k < 2; k++) r->ev.vertices[k] = (int)ve[2 * i + (size_t)k];
+        r->ev.length = len[i];
+    }
+    if (!st) {
+        g->n_t1log = g->t1log_cap = n;
+        g->log_t1 = 1;
+    }
+    free(tm);
+    free(len);
+    free(ed);
+    free(ce);
+    free(ve);
     return st;
 }
 
@@ -106,6 +184,7 @@ int ev_integrate_write_checkpoint(hid_t loc, const ev_integrate *g)
         st = ev_h5_write_uint8(loc, "checkpoint/rng_state", 1, dims, rstate);
     }
     if (!st) st = ev_integrate_write_history(loc, g);
+    if (!st && g->log_t1) st = ev_integrate_write_t1_log(loc, g);
     if (!st) st = ev_integrate_describe(loc);
     free(buf);
     if (st) return st;
@@ -296,6 +375,7 @@ int ev_integrate_read_checkpoint(hid_t loc, ev_integrate **out)
         goto fail_g;
     }
     g->nhist = g->hist_cap = nh;
+    if ((st = read_t1_log(loc, g))) goto fail_g;
     *out = g;
     return EV_OK;
 fail_g:

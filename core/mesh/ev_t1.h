@@ -36,6 +36,18 @@
 /* Perform the T1 on edge e; the new edge has the given length (> 0). */
 int ev_t1_apply(ev_tissue *t, int e, double length);
 
+/* What a T1 did, for a log of the transitions. */
+typedef struct ev_t1_event {
+    int edge;      /* the edge (it keeps its index) */
+    int vertices[2]; /* its end points a, b (they keep their indices; a moves into L) */
+    int cells[4];  /* L, R: the cells that lost their contact (left, right of the old edge);
+                      Cb, Ca: the cells that gained it (left, right of the new edge) */
+    double length; /* the new edge's length (minimum image of its end points) */
+} ev_t1_event;
+
+/* ev_t1_apply that, when it succeeds and ev is not NULL, fills *ev. */
+int ev_t1_apply_event(ev_tissue *t, int e, double length, ev_t1_event *ev);
+
 /* 1 if ev_t1_apply(t, e, .) would be accepted on topological grounds. */
 int ev_t1_allowed(const ev_tissue *t, int e);
 

@@ -127,7 +127,9 @@ static double wrap1(double x, double L)
     return (y >= L || y < 0) ? 0.0 : y;
 }
 
-int ev_t1_apply(ev_tissue *t, int e, double length)
+int ev_t1_apply(ev_tissue *t, int e, double length) { return ev_t1_apply_event(t, e, length, NULL); }
+
+int ev_t1_apply_event(ev_tissue *t, int e, double length, ev_t1_event *ev)
 {
     if (!(length > 0)) return ev_error_set(EV_EINVAL, "T1 needs a positive new edge length (got %g)", length);
     t1_site s;
@@ -170,5 +172,10 @@ int ev_t1_apply(ev_tissue *t, int e, double length)
     t->pos[2 * a + 1] = wrap1(my + ny, t->box[1]);
     t->pos[2 * b] = wrap1(mx - nx, t->box[0]);
     t->pos[2 * b + 1] = wrap1(my - ny, t->box[1]);
+    if (ev) {
+        double dn[2] = {t->pos[2 * b] - t->pos[2 * a], t->pos[2 * b + 1] - t->pos[2 * a + 1]};
+        ev_min_image(t->box, dn);
+        *ev = (ev_t1_event){.edge = e, .vertices = {a, b}, .cells = {s.L, s.R, s.Cb, s.Ca}, .length = hypot(dn[0], dn[1])};
+    }
     return EV_OK;
 }
