@@ -75,6 +75,7 @@ def main():
             "--checkpoint", j("ck.h5"), "--checkpoint-interval", 5, "-o", j("gen.h5"))
         run(GEN, "--nx", 6, "--ny", 6, "--melt-time", 10, "--relax-time", 5, "--seed", 3, "--target-d", 0.3,
             "--target-max-attempts", 2, "--quiet", "-o", j("target.h5"), codes=(0, 3))
+        run(GEN, "--nx", 6, "--ny", 6, "--melt-time", 10, "--relax-time", 0, "--t1-log", "--quiet", "-o", j("t1.h5"))
         run(GEN, "--preset", "hex", "--nx", 4, "--ny", 4, "--quiet", "-o", j("hex.h5"))
         run(RELAX, j("gen.h5"), "--S0", 5.9, "--xi-sweep", "0.8:1.2:3", "--quiet", "-o", j("vae.h5"))
         run(RELAX, j("gen.h5"), "--model", "projected", "--p0-sweep", "3.7:3.9:3", "--quiet", "-o", j("proj.h5"))
@@ -87,10 +88,12 @@ def main():
         mf = sorted(os.path.join(fx, x) for x in os.listdir(fx) if x.startswith(("hex_xi_", "gamma_")))
         run(ANALYZE, "--quiet", "-o", j("mf.h5"), *mf, os.path.join(fx, "hex.h5"))
 
-        for name in ["gen.h5", "ck.h5", "target.h5", "hex.h5", "vae.h5", "proj.h5", "asym.h5", "an.h5", "mf.h5"]:
+        for name in ["gen.h5", "ck.h5", "target.h5", "t1.h5", "hex.h5", "vae.h5", "proj.h5", "asym.h5", "an.h5", "mf.h5"]:
             print("ok: %s: %d datasets described" % (name, check_described(j(name))))
         with h5py.File(j("target.h5"), "r") as f:
             assert "target/d" in f and "history/time" in f
+        with h5py.File(j("t1.h5"), "r") as f:
+            assert "t1_events/cells" in f
         with h5py.File(j("mf.h5"), "r") as f:
             assert "mean_field/window/Xi_half" in f and "mean_field/susceptibility/chi" in f
             for col in ["steps/row", "steps/converged", "steps/compatible", "steps/status", "sidedness/count",
