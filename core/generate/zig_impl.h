@@ -1,5 +1,6 @@
-/* Internal to ev_ou (ou.c, ou_x8.c): the xoshiro256** generator step and
- * the 128-layer ziggurat for the standard normal. Not a public header. */
+/* Internal to ev_ou (ou.c, ou_x8.c; the layer tables are in zig.c): the
+ * xoshiro256** generator step and the 128-layer ziggurat for the standard
+ * normal. Not a public header. */
 #ifndef EV_ZIG_IMPL_H
 #define EV_ZIG_IMPL_H
 

@@ -7,12 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-int ev_sparse_cmp_int(const void *a, const void *b)
-{
-    int x = *(const int *)a, y = *(const int *)b;
-    return (x > y) - (x < y);
-}
-
 ev_sparse *ev_sparse_alloc_graph(int nnode, int block, const int *adj_ptr, const int *adj)
 {
     if (nnode < 1 || block < 1) {

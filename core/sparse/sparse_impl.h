@@ -1,7 +1,8 @@
 /* ev_sparse internals shared by sparse.c (pattern, values, API),
  * sparse_order.c (fill-reducing order), sparse_symbolic.c (elimination tree,
- * supernodes, assembly map) and sparse_factor.c (numeric supernodal Cholesky
- * and the solve). Not a public header.
+ * supernodes, assembly map, the int comparator) and sparse_factor.c (numeric
+ * supernodal Cholesky and the solve). sparse.c uses the other three, none of
+ * them uses sparse.c. Not a public header.
  *
  * The factor: A + shift I = L L^T in the permuted order (L lower, positive
  * diagonal; this is the LDL^T of ev_sparse.h with L_ldl = L D^-1/2, D =
@@ -63,7 +64,7 @@ int ev_sparse_fill_order(int nn, const int *ptr, const int *adj, int *order);
  * assembly map and the numeric workspace. EV_OK or EV_ENOMEM. */
 int ev_sparse_analyse(ev_sparse *s);
 
-/* qsort comparator of ints (increasing). */
+/* qsort comparator of ints (increasing; sparse_symbolic.c). */
 int ev_sparse_cmp_int(const void *a, const void *b);
 
 /* Numeric factorization into s->Lx (see ev_sparse_factor_modified). */

@@ -22,6 +22,12 @@
 #define RELAX_Z3 0.03
 #define SUPER_WMAX 64
 
+int ev_sparse_cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
 /* entries of a dense lower trapezoid of width w and nr rows */
 static double trap(double w, double nr) { return w * nr - 0.5 * w * (w - 1.0); }
 

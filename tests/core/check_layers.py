@@ -58,9 +58,14 @@ def main():
                     bad.append(f'{rel}: "{name}" is not a header of any layer of core/')
                 elif where not in LAYERS.get(layer, set()):
                     bad.append(f'{rel}: "{name}" is core/{where}, not below core/{layer}')
+    return report(bad, f"{len(layers)} layers checked, {len(bad)} offences")
+
+
+def report(bad, summary):
+    """Print each offence and then summary; the exit status (1 if any offence)."""
     for b in bad:
         print("FAIL:", b)
-    print(f"{len(layers)} layers checked, {len(bad)} offences")
+    print(summary)
     return 1 if bad else 0
 
 
