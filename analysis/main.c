@@ -64,6 +64,12 @@ static void usage(void)
 
 /* ---- helpers ---- */
 
+/* every status is checked: a failed call ends the function through its done: */
+#define TRY(call)                     \
+    do {                              \
+        if ((st = (call))) goto done; \
+    } while (0)
+
 static int add_hist(ev_atable_section *s, const char *name, const gsl_histogram *h)
 {
     size_t nb = gsl_histogram_bins(h);
@@ -125,38 +131,38 @@ static int add_tissue(ev_atable_section *s, const ev_tissue *t, const options *o
     int st = ev_tissue_stats_compute(t, (size_t)o->bins, &ts);
     if (st) return st;
     char buf[1024];
-    ev_atable_int(s, "nc", t->nc);
-    ev_atable_num(s, "d", ts->d);
-    ev_atable_num(s, "mean_n", ts->mean_n);
-    ev_atable_num(s, "mu2", ts->mu2);
+    TRY(ev_atable_int(s, "nc", t->nc));
+    TRY(ev_atable_num(s, "d", ts->d));
+    TRY(ev_atable_num(s, "mean_n", ts->mean_n));
+    TRY(ev_atable_num(s, "mu2", ts->mu2));
     nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->P);
-    ev_atable_str(s, "P_n", buf);
-    ev_atable_num(s, "psi6_local", ts->psi6_local);
-    ev_atable_num(s, "psi6_global", ts->psi6_global);
+    TRY(ev_atable_str(s, "P_n", buf));
+    TRY(ev_atable_num(s, "psi6_local", ts->psi6_local));
+    TRY(ev_atable_num(s, "psi6_global", ts->psi6_global));
     if (full) {
-        ev_atable_int(s, "nv", t->nv);
-        ev_atable_num(s, "box_x", t->box[0]);
-        ev_atable_num(s, "box_y", t->box[1]);
-        ev_atable_int(s, "n_min", ts->n_lo);
-        ev_atable_int(s, "n_max", ts->n_hi);
+        TRY(ev_atable_int(s, "nv", t->nv));
+        TRY(ev_atable_num(s, "box_x", t->box[0]));
+        TRY(ev_atable_num(s, "box_y", t->box[1]));
+        TRY(ev_atable_int(s, "n_min", ts->n_lo));
+        TRY(ev_atable_int(s, "n_max", ts->n_hi));
         double wsum = 0;
         for (int n = ts->n_lo; n <= ts->n_hi; n++)
             if (ts->count[n]) wsum += ts->P[n] * n * ts->aboav_m[n];
-        ev_atable_num(s, "aboav_weaire_sum", wsum); /* = <n^2> (Weaire) */
-        ev_atable_num(s, "mean_n2", ts->mu2 + ts->mean_n * ts->mean_n);
+        TRY(ev_atable_num(s, "aboav_weaire_sum", wsum)); /* = <n^2> (Weaire) */
+        TRY(ev_atable_num(s, "mean_n2", ts->mu2 + ts->mean_n * ts->mean_n));
         nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->lewis_area);
-        ev_atable_str(s, "lewis_area_n", buf);
+        TRY(ev_atable_str(s, "lewis_area_n", buf));
         nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->aboav_m);
-        ev_atable_str(s, "aboav_m_n", buf);
-        ev_atable_num(s, "area_mean", ts->area_mean);
-        ev_atable_num(s, "area_sd", ts->area_sd);
-        ev_atable_num(s, "perimeter_mean", ts->perim_mean);
-        ev_atable_num(s, "perimeter_sd", ts->perim_sd);
-        ev_atable_num(s, "shape_mean", ts->shape_mean);
-        ev_atable_num(s, "shape_sd", ts->shape_sd);
-        ev_atable_num(s, "shape_min", ts->shape_min);
-        ev_atable_num(s, "shape_max", ts->shape_max);
-        ev_atable_num(s, "q6", ev_theory_q6());
+        TRY(ev_atable_str(s, "aboav_m_n", buf));
+        TRY(ev_atable_num(s, "area_mean", ts->area_mean));
+        TRY(ev_atable_num(s, "area_sd", ts->area_sd));
+        TRY(ev_atable_num(s, "perimeter_mean", ts->perim_mean));
+        TRY(ev_atable_num(s, "perimeter_sd", ts->perim_sd));
+        TRY(ev_atable_num(s, "shape_mean", ts->shape_mean));
+        TRY(ev_atable_num(s, "shape_sd", ts->shape_sd));
+        TRY(ev_atable_num(s, "shape_min", ts->shape_min));
+        TRY(ev_atable_num(s, "shape_max", ts->shape_max));
+        TRY(ev_atable_num(s, "q6", ev_theory_q6()));
         double a_c = sqrt(t->box[0] * t->box[1] / t->nc);
         sk = ev_structure_alloc(t->box, 0, 0, o->sk_spacing * a_c);
         if (!sk) {
@@ -164,11 +170,11 @@ static int add_tissue(ev_atable_section *s, const ev_tissue *t, const options *o
             goto done;
         }
         if ((st = ev_structure_compute(sk, t->nc, ts->centroid))) goto done;
-        ev_atable_num(s, "sk_peak_k", sk->peak_k);
-        ev_atable_num(s, "sk_peak_S", sk->peak_S);
-        ev_atable_num(s, "sk_kmax", sk->kmax);
-        ev_atable_num(s, "sk_dk", sk->dk);
-        ev_atable_strf(s, "sk_grid", "%dx%d", sk->mx, sk->my);
+        TRY(ev_atable_num(s, "sk_peak_k", sk->peak_k));
+        TRY(ev_atable_num(s, "sk_peak_S", sk->peak_S));
+        TRY(ev_atable_num(s, "sk_kmax", sk->kmax));
+        TRY(ev_atable_num(s, "sk_dk", sk->dk));
+        TRY(ev_atable_strf(s, "sk_grid", "%dx%d", sk->mx, sk->my));
         if ((st = add_sidedness(s, "sidedness", ts))) goto done;
         if ((st = add_hist(s, "hist_area", ts->h_area))) goto done;
         if ((st = add_hist(s, "hist_perimeter", ts->h_perim))) goto done;
@@ -223,7 +229,8 @@ static void warn(const options *o, const char *file, const char *msg)
     if (!o->quiet) fprintf(stderr, PROG ": warning: %s: %s\n", file, msg);
 }
 
-static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, const options *o, const char *name)
+static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, const options *o, const char *name,
+                     ev_meanfield *mf)
 {
     ev_sweep_analysis_result *r = NULL;
     int st = ev_sweep_analysis_check(d, o->threshold);
@@ -231,67 +238,68 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
     st = ev_sweep_analysis_run(d, o->threshold, isnan(o->q_star) ? NAN : o->q_star, (int)o->step, o->xi_pick,
                                    (size_t)o->bins, &r);
     if (st) return st;
-    ev_atable_str(s, "model", d->model);
-    ev_atable_str(s, "control", d->control_name);
-    ev_atable_int(s, "n_rows", d->n);
-    ev_atable_int(s, "nc", d->nc);
-    ev_atable_num(s, "S0", d->S0);
-    ev_atable_num(s, "gamma", d->gamma);
-    ev_atable_num(s, "kV", d->kV);
-    ev_atable_int(s, "free_box", d->free_box);
+    TRY(ev_meanfield_add(mf, d, r));
+    TRY(ev_atable_str(s, "model", d->model));
+    TRY(ev_atable_str(s, "control", d->control_name));
+    TRY(ev_atable_int(s, "n_rows", d->n));
+    TRY(ev_atable_int(s, "nc", d->nc));
+    TRY(ev_atable_num(s, "S0", d->S0));
+    TRY(ev_atable_num(s, "gamma", d->gamma));
+    TRY(ev_atable_num(s, "kV", d->kV));
+    TRY(ev_atable_int(s, "free_box", d->free_box));
     if (d->input && (st = add_tissue(s, d->input, o, 0))) goto done;
-    ev_atable_num(s, "threshold", r->threshold);
-    ev_atable_int(s, "n_unconverged", r->n_unconverged);
-    ev_atable_int(s, "n_compatible", r->n_compatible);
-    ev_atable_int(s, "n_all_match", r->n_all_match);
-    ev_atable_int(s, "n_refined", r->n_refined);
-    ev_atable_int(s, "n_collapsed", r->n_collapsed);
-    ev_atable_int(s, "n_critical", r->n_critical);
-    ev_atable_int(s, "n_capped", r->n_capped);
-    ev_atable_num(s, "q_min", r->q_min);
-    ev_atable_num(s, "q_min_control", r->q_min_control);
-    ev_atable_num(s, "q_min_p0", r->q_min_p0);
-    ev_atable_int(s, "q_min_row", r->q_min_row);
-    ev_atable_num(s, "q_star", r->q_star);
-    ev_atable_num(s, "q_star_lower", r->q_star_lower);
-    ev_atable_num(s, "q_star_err", r->q_star_err);
-    ev_atable_num(s, "q_star_extrap", r->q_star_extrap);
-    ev_atable_int(s, "q_star_row", r->q_star_row);
-    ev_atable_int(s, "q_star_isolated", r->n_isolated);
-    ev_atable_num(s, "q_star_threshold_div10", r->q_star_thr_lo);
-    ev_atable_num(s, "q_star_threshold_mul10", r->q_star_thr_hi);
-    ev_atable_num(s, "q_ref", r->q_ref);
-    ev_atable_num(s, "xi_star", r->xi_star);
-    ev_atable_num(s, "S0_star", r->S0_star);
-    ev_atable_num(s, "S0_star_gamma", r->S0_star_gamma);
+    TRY(ev_atable_num(s, "threshold", r->threshold));
+    TRY(ev_atable_int(s, "n_unconverged", r->n_unconverged));
+    TRY(ev_atable_int(s, "n_compatible", r->n_compatible));
+    TRY(ev_atable_int(s, "n_all_match", r->n_all_match));
+    TRY(ev_atable_int(s, "n_refined", r->n_refined));
+    TRY(ev_atable_int(s, "n_collapsed", r->n_collapsed));
+    TRY(ev_atable_int(s, "n_critical", r->n_critical));
+    TRY(ev_atable_int(s, "n_capped", r->n_capped));
+    TRY(ev_atable_num(s, "q_min", r->q_min));
+    TRY(ev_atable_num(s, "q_min_control", r->q_min_control));
+    TRY(ev_atable_num(s, "q_min_p0", r->q_min_p0));
+    TRY(ev_atable_int(s, "q_min_row", r->q_min_row));
+    TRY(ev_atable_num(s, "q_star", r->q_star));
+    TRY(ev_atable_num(s, "q_star_lower", r->q_star_lower));
+    TRY(ev_atable_num(s, "q_star_err", r->q_star_err));
+    TRY(ev_atable_num(s, "q_star_extrap", r->q_star_extrap));
+    TRY(ev_atable_int(s, "q_star_row", r->q_star_row));
+    TRY(ev_atable_int(s, "q_star_isolated", r->n_isolated));
+    TRY(ev_atable_num(s, "q_star_threshold_div10", r->q_star_thr_lo));
+    TRY(ev_atable_num(s, "q_star_threshold_mul10", r->q_star_thr_hi));
+    TRY(ev_atable_num(s, "q_ref", r->q_ref));
+    TRY(ev_atable_num(s, "xi_star", r->xi_star));
+    TRY(ev_atable_num(s, "S0_star", r->S0_star));
+    TRY(ev_atable_num(s, "S0_star_gamma", r->S0_star_gamma));
     if (strcmp(d->control_name, "xi") == 0) {
-        ev_atable_int(s, "n_windows", r->n_windows);
-        ev_atable_num(s, "xi_minus", r->xi_minus);
-        ev_atable_num(s, "xi_minus_out", r->xi_minus_out);
-        ev_atable_num(s, "xi_minus_est", r->xi_minus_est);
-        ev_atable_num(s, "xi_minus_err", r->xi_minus_err);
-        ev_atable_num(s, "xi_plus", r->xi_plus);
-        ev_atable_num(s, "xi_plus_out", r->xi_plus_out);
-        ev_atable_num(s, "xi_plus_est", r->xi_plus_est);
-        ev_atable_num(s, "xi_plus_err", r->xi_plus_err);
-        ev_atable_num(s, "theory_xi_minus_qref", r->th_xi_minus);
-        ev_atable_num(s, "theory_xi_plus_qref", r->th_xi_plus);
-        ev_atable_num(s, "theory_xi_minus_q6", r->th6_xi_minus);
-        ev_atable_num(s, "theory_xi_plus_q6", r->th6_xi_plus);
+        TRY(ev_atable_int(s, "n_windows", r->n_windows));
+        TRY(ev_atable_num(s, "xi_minus", r->xi_minus));
+        TRY(ev_atable_num(s, "xi_minus_out", r->xi_minus_out));
+        TRY(ev_atable_num(s, "xi_minus_est", r->xi_minus_est));
+        TRY(ev_atable_num(s, "xi_minus_err", r->xi_minus_err));
+        TRY(ev_atable_num(s, "xi_plus", r->xi_plus));
+        TRY(ev_atable_num(s, "xi_plus_out", r->xi_plus_out));
+        TRY(ev_atable_num(s, "xi_plus_est", r->xi_plus_est));
+        TRY(ev_atable_num(s, "xi_plus_err", r->xi_plus_err));
+        TRY(ev_atable_num(s, "theory_xi_minus_qref", r->th_xi_minus));
+        TRY(ev_atable_num(s, "theory_xi_plus_qref", r->th_xi_plus));
+        TRY(ev_atable_num(s, "theory_xi_minus_q6", r->th6_xi_minus));
+        TRY(ev_atable_num(s, "theory_xi_plus_q6", r->th6_xi_plus));
     }
-    ev_atable_num(s, "energy_floppy_max_dev", r->floppy_max_dev);
-    ev_atable_num(s, "energy_rigid_max_dev", r->rigid_max_dev);
-    ev_atable_int(s, "step", r->step);
-    ev_atable_num(s, "step_control", d->control[r->step]);
-    ev_atable_num(s, "step_xi", d->xi[r->step]);
-    ev_atable_num(s, "step_area_mean", r->step_area_mean);
-    ev_atable_num(s, "step_area_sd", r->step_area_sd);
-    ev_atable_num(s, "step_area_min", r->step_area_min);
-    ev_atable_num(s, "step_area_max", r->step_area_max);
-    ev_atable_num(s, "step_p_mean", r->step_p_mean);
-    ev_atable_num(s, "step_p_sd", r->step_p_sd);
-    ev_atable_num(s, "step_p_min", r->step_p_min);
-    ev_atable_num(s, "step_p_max", r->step_p_max);
+    TRY(ev_atable_num(s, "energy_floppy_max_dev", r->floppy_max_dev));
+    TRY(ev_atable_num(s, "energy_rigid_max_dev", r->rigid_max_dev));
+    TRY(ev_atable_int(s, "step", r->step));
+    TRY(ev_atable_num(s, "step_control", d->control[r->step]));
+    TRY(ev_atable_num(s, "step_xi", d->xi[r->step]));
+    TRY(ev_atable_num(s, "step_area_mean", r->step_area_mean));
+    TRY(ev_atable_num(s, "step_area_sd", r->step_area_sd));
+    TRY(ev_atable_num(s, "step_area_min", r->step_area_min));
+    TRY(ev_atable_num(s, "step_area_max", r->step_area_max));
+    TRY(ev_atable_num(s, "step_p_mean", r->step_p_mean));
+    TRY(ev_atable_num(s, "step_p_sd", r->step_p_sd));
+    TRY(ev_atable_num(s, "step_p_min", r->step_p_min));
+    TRY(ev_atable_num(s, "step_p_max", r->step_p_max));
     if (r->n_unconverged) {
         char m[256];
         snprintf(m, sizeof m, "%d step(s) did not converge and were not classified (%d critical, %d capped)",
@@ -359,12 +367,11 @@ done:
     return st;
 }
 
-/* Analyse one file into a new section; a sweep's rows are handed back in
- * *data (NULL for a tissue) for the cross-file mean-field checks. */
-static int analyze_file(const char *path, const options *o, ev_atable_section **out, ev_sweep_analysis_data **data)
+/* Analyse one file into a new section; a sweep also goes into the
+ * mean-field checks mf. */
+static int analyze_file(const char *path, const options *o, ev_meanfield *mf, ev_atable_section **out)
 {
     *out = NULL;
-    *data = NULL;
     const char *name = strcmp(path, "-") == 0 ? "<stdin>" : path;
     hid_t f;
     int st = ev_h5_open_read(path, &f);
@@ -393,26 +400,25 @@ static int analyze_file(const char *path, const options *o, ev_atable_section **
         st = EV_ENOMEM;
         goto done;
     }
-    ev_atable_str(s, "file", name);
-    ev_atable_str(s, "schema", schema);
-    ev_atable_int(s, "schema_version", version);
+    TRY(ev_atable_str(s, "file", name));
+    TRY(ev_atable_str(s, "schema", schema));
+    TRY(ev_atable_int(s, "schema_version", version));
     if (is_tissue) {
         if ((st = ev_tissue_read(f, &t))) goto done;
         st = add_tissue(s, t, o, 1);
     } else {
         if ((st = ev_sweep_analysis_read(f, &d))) goto done;
-        st = add_sweep(s, d, o, name);
+        st = add_sweep(s, d, o, name, mf);
     }
 done:
     H5Fclose(f);
     ev_tissue_free(t);
+    ev_sweep_analysis_data_free(d);
     if (st) {
-        ev_sweep_analysis_data_free(d);
         ev_atable_free(s);
         return ev_error_prefix(st, "%s", name);
     }
     *out = s;
-    *data = d;
     return EV_OK;
 }
 
@@ -480,234 +486,6 @@ static void print_table_tsv(FILE *f, ev_atable_section **secs, int nf)
     }
 }
 
-/* ---- mean-field checks ---- */
-
-typedef struct {
-    double S0, gamma, xi;
-} eq_point;
-
-static int cmp_eq(const void *a, const void *b)
-{
-    const eq_point *x = a, *y = b;
-    if (x->S0 != y->S0) return x->S0 < y->S0 ? -1 : 1;
-    return (x->gamma > y->gamma) - (x->gamma < y->gamma);
-}
-
-/* Returns 1 when anything was measured (section filled), 0 when no file
- * qualifies, <0 never (errors are returned as status > 0 via *st). */
-static int mean_field(ev_atable_section **secs, ev_sweep_analysis_data **data, int nf, const options *o,
-                      ev_atable_section *mf, int *stp)
-{
-    int st = EV_OK, any = 0;
-    const double q = isnan(o->q_star) ? ev_theory_q6() : o->q_star;
-    const double xs = ev_theory_xi_star(q), S0s = ev_theory_S0_star(q, 0.0);
-    ev_atable_num(mf, "q", q);
-    ev_atable_num(mf, "xi_star", xs);
-    ev_atable_num(mf, "S0_star", S0s);
-
-    /* (1) window amplitudes from xi sweeps at gamma = 0 */
-    double *buf = malloc(10 * ((size_t)nf + 1) * sizeof *buf);
-    eq_point *pts = NULL;
-    size_t npts = 0, cap = 0;
-    if (!buf) return *stp = ev_error_set(EV_ENOMEM, "out of memory"), 0;
-    double *S0v = buf, *T = buf + nf + 1, *Xm = buf + 2 * (nf + 1), *Xme = buf + 3 * (nf + 1),
-           *Xp = buf + 4 * (nf + 1), *Xpe = buf + 5 * (nf + 1), *xm = buf + 6 * (nf + 1), *xp = buf + 7 * (nf + 1),
-           *Xh = buf + 8 * (nf + 1), *Xhe = buf + 9 * (nf + 1);
-    size_t m = 0;
-    for (int i = 0; i < nf; i++) {
-        ev_sweep_analysis_data *d = data[i];
-        if (!d || strcmp(d->control_name, "xi") != 0 || d->free_box == 1 || !isfinite(d->S0)) continue;
-        if (isfinite(d->gamma) && fabs(d->gamma) > 1e-12) continue;
-        double a, b, ae, be;
-        if (!ev_atable_get_num(secs[i], "xi_minus_est", &a) || !ev_atable_get_num(secs[i], "xi_plus_est", &b) ||
-            !isfinite(a) || !isfinite(b))
-            continue;
-        ev_atable_get_num(secs[i], "xi_minus_err", &ae);
-        ev_atable_get_num(secs[i], "xi_plus_err", &be);
-        if (!(d->S0 > S0s)) continue;
-        S0v[m] = d->S0;
-        T[m] = d->S0 - S0s;
-        xm[m] = a;
-        xp[m] = b;
-        Xm[m] = xs - a;
-        Xp[m] = b - xs;
-        Xme[m] = ae;
-        Xpe[m] = be;
-        Xh[m] = 0.5 * (b - a);
-        Xhe[m] = 0.5 * hypot(ae, be);
-        m++;
-    }
-    if (m >= 2) {
-        any = 1;
-        int weighted = 1;
-        for (size_t i = 0; i < m; i++)
-            if (!(Xme[i] > 0 && Xpe[i] > 0)) weighted = 0;
-        ev_fit_result fm, fp, fh;
-        int s1 = ev_fit_power_law(m, T, Xm, weighted ? Xme : NULL, &fm);
-        int s2 = ev_fit_power_law(m, T, Xp, weighted ? Xpe : NULL, &fp);
-        int s3 = ev_fit_power_law(m, T, Xh, weighted ? Xhe : NULL, &fh);
-        ev_atable_int(mf, "window_n", (int64_t)m);
-        ev_atable_int(mf, "window_weighted", weighted);
-        ev_atable_num(mf, "window_theory_a", ev_theory_xi_amplitude());
-        ev_atable_num(mf, "window_theory_beta", 0.5);
-        if (!s1) {
-            ev_atable_num(mf, "Xi_minus_a", fm.a);
-            ev_atable_num(mf, "Xi_minus_a_err", fm.a_err);
-            ev_atable_num(mf, "Xi_minus_beta", fm.b);
-            ev_atable_num(mf, "Xi_minus_beta_err", fm.b_err);
-        }
-        if (!s2) {
-            ev_atable_num(mf, "Xi_plus_a", fp.a);
-            ev_atable_num(mf, "Xi_plus_a_err", fp.a_err);
-            ev_atable_num(mf, "Xi_plus_beta", fp.b);
-            ev_atable_num(mf, "Xi_plus_beta_err", fp.b_err);
-        }
-        /* the half width (xi+ - xi-)/2 cancels the O(T) asymmetry of the
-         * two branches (the cubic a3): its fit is the cleanest */
-        if (!s3) {
-            ev_atable_num(mf, "Xi_half_a", fh.a);
-            ev_atable_num(mf, "Xi_half_a_err", fh.a_err);
-            ev_atable_num(mf, "Xi_half_beta", fh.b);
-            ev_atable_num(mf, "Xi_half_beta_err", fh.b_err);
-        }
-        const char *wn[] = {"S0", "T", "xi_minus", "xi_plus", "Xi_minus", "Xi_minus_err", "Xi_plus", "Xi_plus_err",
-                            "Xi_half", "Xi_half_err"};
-        const double *wc[] = {S0v, T, xm, xp, Xm, Xme, Xp, Xpe, Xh, Xhe};
-        if ((st = ev_atable_table(mf, "window", 10, wn, m, wc))) goto done;
-    }
-
-    /* (2) equilibrium states against gamma: control "gamma" rows, or one
-     * free-box file per gamma (its last converged row) */
-    for (int i = 0; i < nf; i++) {
-        ev_sweep_analysis_data *d = data[i];
-        if (!d || !isfinite(d->S0)) continue;
-        int by_rows = strcmp(d->control_name, "gamma") == 0;
-        if (!by_rows && !(d->free_box == 1 && isfinite(d->gamma))) continue;
-        for (int k = d->n - 1; k >= 0; k--) {
-            if (!d->converged[k]) continue;
-            if (npts == cap) {
-                cap = cap ? 2 * cap : 64;
-                eq_point *np = realloc(pts, cap * sizeof *np);
-                if (!np) {
-                    st = ev_error_set(EV_ENOMEM, "out of memory");
-                    goto done;
-                }
-                pts = np;
-            }
-            pts[npts++] = (eq_point){d->S0, by_rows ? d->control[k] : d->gamma, d->xi[k]};
-            if (!by_rows) break;
-        }
-    }
-    if (npts >= 2) {
-        qsort(pts, npts, sizeof *pts, cmp_eq);
-        double *g = malloc(2 * npts * sizeof *g);
-        int ng = 0, cap2 = 16;
-        double *cs = malloc((size_t)cap2 * 9 * sizeof *cs);
-        if (!g || !cs) {
-            free(g);
-            free(cs);
-            st = ev_error_set(EV_ENOMEM, "out of memory");
-            goto done;
-        }
-        double *xv = g + npts;
-        double amp_m = 0, amp_p = 0;
-        int n_m = 0, n_p = 0;
-        for (size_t a = 0; a < npts;) {
-            size_t b = a;
-            while (b < npts && fabs(pts[b].S0 - pts[a].S0) < 1e-9) b++;
-            size_t k = b - a;
-            for (size_t j = 0; j < k; j++) {
-                g[j] = pts[a + j].gamma;
-                xv[j] = pts[a + j].xi;
-            }
-            double Tg = pts[a].S0 - S0s;
-            if (k >= 2) {
-                if (ng == cap2) {
-                    cap2 *= 2;
-                    double *nc2 = realloc(cs, (size_t)cap2 * 9 * sizeof *cs);
-                    if (!nc2) break;
-                    cs = nc2;
-                }
-                double *row = cs + (size_t)ng * 9;
-                for (int j = 0; j < 9; j++) row[j] = NAN;
-                row[0] = pts[a].S0;
-                row[1] = Tg;
-                row[2] = (double)k;
-                if (fabs(Tg) < 1e-6) {
-                    for (size_t j = 0; j < k; j++) xv[j] -= xs;
-                    ev_fit_isotherm iso;
-                    if (ev_fit_critical_isotherm(k, g, xv, &iso) == EV_OK) {
-                        any = 1;
-                        ev_atable_num(mf, "isotherm_S0", pts[a].S0);
-                        ev_atable_int(mf, "isotherm_n", (int64_t)k);
-                        ev_atable_num(mf, "isotherm_c", iso.c);
-                        ev_atable_num(mf, "isotherm_c_err", iso.c_err);
-                        ev_atable_num(mf, "isotherm_delta", iso.delta);
-                        ev_atable_num(mf, "isotherm_delta_err", iso.delta_err);
-                        ev_atable_num(mf, "isotherm_theory_c", ev_theory_isotherm_coefficient());
-                        ev_atable_num(mf, "isotherm_theory_delta", 3.0);
-                    }
-                } else {
-                    ev_fit_chi ch;
-                    if (ev_fit_susceptibility(k, g, xv, Tg, &ch) == EV_OK) {
-                        any = 1;
-                        row[3] = ch.chi;
-                        row[4] = ch.chi_err;
-                        row[5] = ch.chi_pos;
-                        row[6] = ch.chi_neg;
-                        row[7] = ch.amplitude;
-                        row[8] = ev_theory_chi(Tg);
-                        if (Tg < 0) {
-                            amp_m += ch.amplitude;
-                            n_m++;
-                        } else {
-                            amp_p += ch.amplitude;
-                            n_p++;
-                        }
-                    }
-                }
-                ng++;
-            }
-            a = b;
-        }
-        if (ng) {
-            double *tc[9];
-            for (int j = 0; j < 9; j++) {
-                tc[j] = malloc((size_t)ng * sizeof(double));
-                if (!tc[j]) {
-                    for (int l = 0; l < j; l++) free(tc[l]);
-                    free(g);
-                    free(cs);
-                    st = ev_error_set(EV_ENOMEM, "out of memory");
-                    goto done;
-                }
-                for (int r = 0; r < ng; r++) tc[j][r] = cs[(size_t)r * 9 + j];
-            }
-            const char *cn[] = {"S0", "T", "n", "chi", "chi_err", "chi_gamma_pos", "chi_gamma_neg", "chi_T",
-                                "theory_chi"};
-            st = ev_atable_table(mf, "susceptibility", 9, cn, (size_t)ng, (const double *const *)tc);
-            for (int j = 0; j < 9; j++) free(tc[j]);
-        }
-        if (n_m) ev_atable_num(mf, "chi_minus_amplitude", amp_m / n_m);
-        if (n_p) ev_atable_num(mf, "chi_plus_amplitude", amp_p / n_p);
-        if (n_m && n_p) {
-            ev_atable_num(mf, "chi_ratio", (amp_m / n_m) / (amp_p / n_p));
-            ev_atable_num(mf, "chi_ratio_theory", 2.0);
-        }
-        if (n_m || n_p) {
-            ev_atable_num(mf, "chi_minus_amplitude_theory", -pow(3.0, 0.25) / (4 * sqrt(2.0)));
-            ev_atable_num(mf, "chi_plus_amplitude_theory", -pow(3.0, 0.25) / (8 * sqrt(2.0)));
-        }
-        free(g);
-        free(cs);
-    }
-done:
-    free(buf);
-    free(pts);
-    *stp = st;
-    return any;
-}
-
 /* ---- output ---- */
 
 static int make_dir(const char *dir)
@@ -754,6 +532,56 @@ static int write_h5(const options *o, ev_atable_section **secs, int nf, ev_atabl
         return st;
     }
     return ev_h5out_commit(out);
+}
+
+static int write_tsv(const char *dir, ev_atable_section **secs, int nf, const ev_atable_section *mf)
+{
+    int st = make_dir(dir);
+    for (int i = 0; i < nf && !st; i++) {
+        char prefix[32];
+        snprintf(prefix, sizeof prefix, "file%03d_", i);
+        st = ev_atable_write_tsv(dir, prefix, secs[i]);
+    }
+    if (st) return st;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/table.tsv", dir);
+    FILE *f = fopen(path, "w");
+    if (!f) return ev_error_set(EV_EIO, "cannot write %s: %s", path, strerror(errno));
+    print_table_tsv(f, secs, nf);
+    if ((ferror(f) | fclose(f)) != 0) return ev_error_set(EV_EIO, "cannot write %s", path);
+    return mf ? ev_atable_write_tsv(dir, "mean_field_", mf) : EV_OK;
+}
+
+/* The summary on txt: the table (--table), JSON (--json) or key: value text. */
+static int write_summary(FILE *txt, const options *o, ev_atable_section **secs, int nf, const ev_atable_section *mf)
+{
+    int st = EV_OK;
+    if (o->table) {
+        print_table_tsv(txt, secs, nf);
+    } else if (o->json) {
+        fputs("{\n  \"files\": [\n    ", txt);
+        for (int i = 0; i < nf && !st; i++) {
+            if (i) fputs(",\n    ", txt);
+            st = ev_atable_write_json(txt, secs[i], "    ");
+        }
+        fputs("\n  ]", txt);
+        if (mf && !st) {
+            fputs(",\n  \"mean_field\": ", txt);
+            st = ev_atable_write_json(txt, mf, "  ");
+        }
+        fputs("\n}\n", txt);
+    } else {
+        for (int i = 0; i < nf && !st; i++) {
+            if (i) fputc('\n', txt);
+            st = ev_atable_write_text(txt, secs[i]);
+        }
+        if (mf && !st) {
+            fputs("\n[mean_field]\n", txt);
+            st = ev_atable_write_text(txt, mf);
+        }
+    }
+    if ((fflush(txt) != 0 || ferror(txt)) && !st) st = ev_error_set(EV_EIO, "cannot write the summary");
+    return st;
 }
 
 int main(int argc, char **argv)
@@ -815,80 +643,27 @@ int main(int argc, char **argv)
     if (o.step >= 0 && !isnan(o.xi_pick)) ev_usage_error(PROG, "--step and --xi exclude each other");
 
     ev_atable_section **secs = calloc((size_t)nf, sizeof *secs);
-    ev_sweep_analysis_data **data = calloc((size_t)nf, sizeof *data);
     ev_atable_section *tab = ev_atable_alloc("table"), *mf = ev_atable_alloc("mean_field");
-    int st = (!secs || !data || !tab || !mf) ? ev_error_set(EV_ENOMEM, "out of memory") : EV_OK;
-    for (int i = 0; i < nf && !st; i++) {
-        st = analyze_file(files[i], &o, &secs[i], &data[i]);
-    }
+    ev_meanfield *mfa = ev_meanfield_alloc(isnan(o.q_star) ? ev_theory_q6() : o.q_star);
+    int st = (!secs || !tab || !mf || !mfa) ? ev_error_set(EV_ENOMEM, "out of memory") : EV_OK;
+    for (int i = 0; i < nf && !st; i++) st = analyze_file(files[i], &o, mfa, &secs[i]);
     int have_mf = 0;
     if (!st) st = build_table(secs, nf, tab);
-    if (!st) have_mf = mean_field(secs, data, nf, &o, mf, &st);
+    if (!st) st = ev_meanfield_write(mfa, mf, &have_mf);
     if (st) {
         ev_report_error(PROG);
         goto fail;
     }
 
     FILE *txt = (o.out && strcmp(o.out, "-") == 0) ? stderr : stdout;
-    if (o.out && (st = write_h5(&o, secs, nf, tab, have_mf ? mf : NULL, argc, argv))) {
+    if ((o.out && (st = write_h5(&o, secs, nf, tab, have_mf ? mf : NULL, argc, argv))) ||
+        (o.tsv && (st = write_tsv(o.tsv, secs, nf, have_mf ? mf : NULL))) ||
+        (st = write_summary(txt, &o, secs, nf, have_mf ? mf : NULL)))
         ev_report_error(PROG);
-        goto fail;
-    }
-    if (o.tsv) {
-        st = make_dir(o.tsv);
-        for (int i = 0; i < nf && !st; i++) {
-            char prefix[32];
-            snprintf(prefix, sizeof prefix, "file%03d_", i);
-            st = ev_atable_write_tsv(o.tsv, prefix, secs[i]);
-        }
-        if (!st) {
-            char path[4096];
-            snprintf(path, sizeof path, "%s/table.tsv", o.tsv);
-            FILE *f = fopen(path, "w");
-            if (!f) st = ev_error_set(EV_EIO, "cannot write %s: %s", path, strerror(errno));
-            else {
-                print_table_tsv(f, secs, nf);
-                if (fclose(f) != 0) st = ev_error_set(EV_EIO, "cannot write %s", path);
-            }
-        }
-        if (!st && have_mf) st = ev_atable_write_tsv(o.tsv, "mean_field_", mf);
-        if (st) {
-            ev_report_error(PROG);
-            goto fail;
-        }
-    }
-    if (o.table) {
-        print_table_tsv(txt, secs, nf);
-    } else if (o.json) {
-        fputs("{\n  \"files\": [\n    ", txt);
-        for (int i = 0; i < nf; i++) {
-            if (i) fputs(",\n    ", txt);
-            ev_atable_write_json(txt, secs[i], "    ");
-        }
-        fputs("\n  ]", txt);
-        if (have_mf) {
-            fputs(",\n  \"mean_field\": ", txt);
-            ev_atable_write_json(txt, mf, "  ");
-        }
-        fputs("\n}\n", txt);
-    } else {
-        for (int i = 0; i < nf; i++) {
-            if (i) fputc('\n', txt);
-            ev_atable_write_text(txt, secs[i]);
-        }
-        if (have_mf) {
-            fputs("\n[mean_field]\n", txt);
-            ev_atable_write_text(txt, mf);
-        }
-    }
-    fflush(txt);
 fail:
-    for (int i = 0; i < nf; i++) {
-        if (secs) ev_atable_free(secs[i]);
-        if (data) ev_sweep_analysis_data_free(data[i]);
-    }
+    for (int i = 0; secs && i < nf; i++) ev_atable_free(secs[i]);
     free(secs);
-    free(data);
+    ev_meanfield_free(mfa);
     free(files);
     ev_atable_free(tab);
     ev_atable_free(mf);

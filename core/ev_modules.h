@@ -38,5 +38,6 @@
 #include "ev_atable.h"         /* result tables: text, JSON, HDF5, TSV */
 #include "ev_sweep_analysis.h" /* sweep reader, q_min, q*, windows, energies */
 #include "ev_fit.h"            /* power-law and polynomial fits, mean-field checks */
+#include "ev_meanfield.h"      /* the mean-field checks over several sweeps */
 
 #endif

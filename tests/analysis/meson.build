@@ -1,5 +1,5 @@
 # tests for analysis
-foreach name : ['test_tissue_stats', 'test_sweep_analysis', 'test_fit']
+foreach name : ['test_tissue_stats', 'test_sweep_analysis', 'test_fit', 'test_meanfield']
   test(name, executable(name, name + '.c', dependencies : epivae_dep), env : test_env, suite : 'analysis')
 endforeach
 analysis_write_fixtures = executable('write_fixtures', 'write_fixtures.c', dependencies : epivae_dep)
