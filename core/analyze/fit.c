@@ -3,8 +3,10 @@
 
 #include "ev_error.h"
 
+#include <gsl/gsl_blas.h>
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_multifit.h>
+#include <gsl/gsl_multifit_nlinear.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -49,6 +51,162 @@ int ev_fit_power_law(size_t n, const double *x, const double *y, const double *s
     r->a_err = r->a * sqrt(c00);
     r->chisq = chisq;
     return EV_OK;
+}
+
+/* ---- power law with the leading correction to scaling ---- */
+
+typedef struct {
+    size_t n;
+    const double *x, *lx, *ly, *sw; /* sw = sqrt(weight) */
+} corr_data;
+
+static int corr_f(const gsl_vector *p, void *vd, gsl_vector *f)
+{
+    const corr_data *d = vd;
+    double la = gsl_vector_get(p, 0), be = gsl_vector_get(p, 1), b = gsl_vector_get(p, 2);
+    for (size_t i = 0; i < d->n; i++) {
+        double u = 1 + b * d->x[i];
+        if (!(u > 0)) return GSL_EDOM;
+        gsl_vector_set(f, i, d->sw[i] * (la + be * d->lx[i] + log(u) - d->ly[i]));
+    }
+    return GSL_SUCCESS;
+}
+
+static int corr_df(const gsl_vector *p, void *vd, gsl_matrix *J)
+{
+    const corr_data *d = vd;
+    double b = gsl_vector_get(p, 2);
+    for (size_t i = 0; i < d->n; i++) {
+        double u = 1 + b * d->x[i];
+        if (!(u > 0)) return GSL_EDOM;
+        gsl_matrix_set(J, i, 0, d->sw[i]);
+        gsl_matrix_set(J, i, 1, d->sw[i] * d->lx[i]);
+        gsl_matrix_set(J, i, 2, d->sw[i] * d->x[i] / u);
+    }
+    return GSL_SUCCESS;
+}
+
+int ev_fit_power_law_corrected(size_t n, const double *x, const double *y, const double *sy, ev_fit_corrected *r)
+{
+    r->a = r->a_err = r->beta = r->beta_err = r->b = r->b_err = r->chisq = NAN;
+    r->n = (int)n;
+    r->dof = (int)n - 3;
+    if (n < 3) return ev_error_set(EV_EINVAL, "a corrected power-law fit needs at least 3 points, got %zu", n);
+    ev_fit_result start;
+    int st = ev_fit_power_law(n, x, y, sy, &start); /* also checks the points */
+    if (st) return st;
+    double *buf = malloc(3 * n * sizeof *buf);
+    gsl_vector *p0 = gsl_vector_alloc(3);
+    gsl_matrix *cov = gsl_matrix_alloc(3, 3);
+    gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
+    gsl_multifit_nlinear_workspace *ws = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, 3);
+    if (!buf || !p0 || !cov || !ws) {
+        st = ev_error_set(EV_ENOMEM, "out of memory");
+        goto done;
+    }
+    double *lx = buf, *ly = buf + n, *sw = buf + 2 * n;
+    for (size_t i = 0; i < n; i++) {
+        lx[i] = log(x[i]);
+        ly[i] = log(y[i]);
+        sw[i] = sy ? y[i] / sy[i] : 1.0;
+    }
+    corr_data d = {n, x, lx, ly, sw};
+    gsl_multifit_nlinear_fdf fdf = {corr_f, corr_df, NULL, n, 3, &d, 0, 0, 0};
+    gsl_vector_set(p0, 0, log(start.a));
+    gsl_vector_set(p0, 1, start.b);
+    gsl_vector_set(p0, 2, 0.0);
+    int info = 0;
+    if (gsl_multifit_nlinear_init(p0, &fdf, ws) ||
+        gsl_multifit_nlinear_driver(200, 1e-12, 1e-12, 0.0, NULL, NULL, &info, ws)) {
+        st = ev_error_set(EV_ENOCONV, "corrected power-law fit did not converge");
+        goto done;
+    }
+    const gsl_vector *p = gsl_multifit_nlinear_position(ws), *f = gsl_multifit_nlinear_residual(ws);
+    double chisq;
+    gsl_blas_ddot(f, f, &chisq);
+    gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(ws), 0.0, cov);
+    double la = gsl_vector_get(p, 0), be = gsl_vector_get(p, 1), b = gsl_vector_get(p, 2);
+    for (size_t i = 0; i < n; i++)
+        if (!(1 + b * x[i] > 0) || !isfinite(la) || !isfinite(be)) {
+            st = ev_error_set(EV_ENOCONV, "corrected power-law fit ended outside its domain (b = %g)", b);
+            goto done;
+        }
+    double s2 = NAN;
+    if (n > 3) {
+        s2 = chisq / (double)(n - 3);
+        if (sy && s2 < 1) s2 = 1;
+    } else if (sy) {
+        s2 = 1;
+    }
+    r->a = exp(la);
+    r->a_err = r->a * sqrt(gsl_matrix_get(cov, 0, 0) * s2);
+    r->beta = be;
+    r->beta_err = sqrt(gsl_matrix_get(cov, 1, 1) * s2);
+    r->b = b;
+    r->b_err = sqrt(gsl_matrix_get(cov, 2, 2) * s2);
+    r->chisq = chisq;
+done:
+    if (ws) gsl_multifit_nlinear_free(ws);
+    if (cov) gsl_matrix_free(cov);
+    if (p0) gsl_vector_free(p0);
+    free(buf);
+    return st;
+}
+
+/* ---- local exponents and their T -> 0 limit ---- */
+
+int ev_fit_local_exponent(size_t n, const double *x, const double *y, const double *sy, double *xm, double *beta,
+                          double *beta_err, ev_fit_local *r)
+{
+    r->beta0 = r->beta0_err = r->slope = r->slope_err = r->a0 = NAN;
+    r->n_local = n > 0 ? (int)n - 1 : 0;
+    r->dof = (int)n - 3;
+    if (n < 3) return ev_error_set(EV_EINVAL, "local exponents need at least 3 points, got %zu", n);
+    for (size_t i = 0; i < n; i++) {
+        if (!(x[i] > 0 && y[i] > 0) || !isfinite(x[i]) || !isfinite(y[i]) || (sy && !(sy[i] > 0)))
+            return ev_error_set(EV_EINVAL, "local exponents: point %zu (%g, %g) is not positive", i, x[i], y[i]);
+        if (i && !(x[i] > x[i - 1]))
+            return ev_error_set(EV_EINVAL, "local exponents: x is not strictly increasing at point %zu", i);
+    }
+    size_t m = n - 1;
+    double *w = malloc(2 * n * sizeof *w);
+    if (!w) return ev_error_set(EV_ENOMEM, "out of memory");
+    double *z = w + n;
+    for (size_t i = 0; i < m; i++) {
+        double l = log(x[i + 1] / x[i]);
+        xm[i] = (x[i + 1] - x[i]) / l;
+        beta[i] = log(y[i + 1] / y[i]) / l;
+        beta_err[i] = sy ? hypot(sy[i] / y[i], sy[i + 1] / y[i + 1]) / l : NAN;
+        if (sy) w[i] = 1.0 / (beta_err[i] * beta_err[i]);
+    }
+    double c0, c1, c00, c01, c11, chisq;
+    int g = sy ? gsl_fit_wlinear(xm, 1, w, 1, beta, 1, m, &c0, &c1, &c00, &c01, &c11, &chisq)
+               : gsl_fit_linear(xm, 1, beta, 1, m, &c0, &c1, &c00, &c01, &c11, &chisq);
+    int st = EV_OK;
+    if (g) {
+        st = ev_error_set(EV_EINVAL, "local-exponent extrapolation failed");
+        goto done;
+    }
+    /* gsl_fit_linear's covariance carries chisq/(m-2); the weighted one is
+     * absolute: widened by chisq/dof when larger than 1 */
+    if (m == 2 && !sy) c00 = c11 = NAN;
+    if (sy && m > 2 && chisq / (double)(m - 2) > 1) {
+        c00 *= chisq / (double)(m - 2);
+        c11 *= chisq / (double)(m - 2);
+    }
+    r->beta0 = c0;
+    r->slope = c1;
+    r->beta0_err = sqrt(c00);
+    r->slope_err = sqrt(c11);
+    for (size_t i = 0; i < n; i++) z[i] = log(y[i]) - c0 * log(x[i]);
+    if (gsl_fit_linear(x, 1, z, 1, n, &c0, &c1, &c00, &c01, &c11, &chisq)) {
+        st = ev_error_set(EV_EINVAL, "local-amplitude extrapolation failed");
+        goto done;
+    }
+    r->a0 = exp(c0);
+done:
+    free(w);
+    return st;
 }
 
 int ev_fit_poly(size_t n, const double *x, const double *y, int deg, double *c, double *err, double *chisq)

@@ -109,6 +109,66 @@ int ev_meanfield_add(ev_meanfield *m, const ev_sweep_analysis_data *d, const ev_
 
 /* ---- the window exponent ---- */
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The half width's T -> 0 limit (n >= 2 points in any order; sX NULL:
+ * unweighted): the fit with the leading correction to scaling, a T^beta
+ * (1 + b T), and the local exponents between neighbouring T with their
+ * extrapolation; T range of the points. Fits that cannot be made (too few
+ * points, equal T) leave their keys out. */
+static int write_half_width_limit(size_t n, const double *T, const double *X, const double *sX,
+                                  ev_atable_section *s)
+{
+    double *buf = malloc(7 * n * sizeof *buf);
+    if (!buf) return ev_error_set(EV_ENOMEM, "out of memory");
+    /* rows (T, X, sX) sorted by T, copied into the columns Ts, Xs, sXs; the
+     * rows' space then holds the local exponents lb, le */
+    double *rows = buf, *Ts = buf + 3 * n, *Xs = Ts + n, *sXs = Xs + n, *xm = sXs + n;
+    double *lb = rows, *le = rows + n;
+    for (size_t i = 0; i < n; i++) {
+        rows[3 * i] = T[i];
+        rows[3 * i + 1] = X[i];
+        rows[3 * i + 2] = sX ? sX[i] : NAN;
+    }
+    qsort(rows, n, 3 * sizeof *rows, cmp_double);
+    for (size_t i = 0; i < n; i++) {
+        Ts[i] = rows[3 * i];
+        Xs[i] = rows[3 * i + 1];
+        sXs[i] = rows[3 * i + 2];
+    }
+    int st;
+    ev_fit_corrected c;
+    ev_fit_local l;
+    if ((st = ev_atable_num(s, "window_T_min", Ts[0])) || (st = ev_atable_num(s, "window_T_max", Ts[n - 1])))
+        goto done;
+    if (ev_fit_power_law_corrected(n, Ts, Xs, sX ? sXs : NULL, &c) == EV_OK &&
+        ((st = ev_atable_num(s, "Xi_half_corr_a", c.a)) || (st = ev_atable_num(s, "Xi_half_corr_a_err", c.a_err)) ||
+         (st = ev_atable_num(s, "Xi_half_corr_beta", c.beta)) ||
+         (st = ev_atable_num(s, "Xi_half_corr_beta_err", c.beta_err)) ||
+         (st = ev_atable_num(s, "Xi_half_corr_b", c.b)) || (st = ev_atable_num(s, "Xi_half_corr_b_err", c.b_err)) ||
+         (st = ev_atable_num(s, "Xi_half_corr_chisq", c.chisq)) || (st = ev_atable_int(s, "Xi_half_corr_dof", c.dof))))
+        goto done;
+    if (ev_fit_local_exponent(n, Ts, Xs, sX ? sXs : NULL, xm, lb, le, &l) == EV_OK) {
+        if ((st = ev_atable_num(s, "Xi_half_local_beta0", l.beta0)) ||
+            (st = ev_atable_num(s, "Xi_half_local_beta0_err", l.beta0_err)) ||
+            (st = ev_atable_num(s, "Xi_half_local_slope", l.slope)) ||
+            (st = ev_atable_num(s, "Xi_half_local_slope_err", l.slope_err)) ||
+            (st = ev_atable_num(s, "Xi_half_local_a0", l.a0)))
+            goto done;
+        const char *ln[] = {"T_lo", "T_hi", "T_mean", "beta_local", "beta_local_err"};
+        const double *lc[] = {Ts, Ts + 1, xm, lb, le};
+        if ((st = ev_atable_table(s, "window_local", 5, ln, n - 1, lc))) goto done;
+    }
+    st = EV_OK;
+done:
+    free(buf);
+    return st;
+}
+
 static int write_window(const ev_meanfield *m, ev_atable_section *s)
 {
     size_t n = m->nwin;
@@ -167,6 +227,7 @@ static int write_window(const ev_meanfield *m, ev_atable_section *s)
                         "Xi_half", "Xi_half_err"};
     const double *wc[] = {S0v, T, xm, xp, Xm, Xme, Xp, Xpe, Xh, Xhe};
     PUT(ev_atable_table(s, "window", 10, wn, n, wc));
+    PUT(write_half_width_limit(n, T, Xh, weighted ? Xhe : NULL, s));
 done:
     free(buf);
     return st;

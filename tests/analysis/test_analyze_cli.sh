@@ -44,11 +44,15 @@ cat "$D/hex_p0.h5" | "$A" - > "$D/s2.txt" 2>/dev/null && [ "$(val q_star "$D/s2.
 "$A" --quiet --tsv "$D/tsv" "$D"/hex_xi_*.h5 "$D"/gamma_*.h5 "$D/hex.h5" > "$D/m.txt" 2> "$D/m.err" && ok "multi exit 0" || bad "multi exit: $(cat "$D/m.err")"
 near "$(val Xi_half_beta "$D/m.txt")" 0.5 0.01 && ok "window exponent beta = 1/2: $(val Xi_half_beta "$D/m.txt") +- $(val Xi_half_beta_err "$D/m.txt")" || bad "beta $(val Xi_half_beta "$D/m.txt")"
 near "$(val Xi_half_a "$D/m.txt")" 1.16742 0.02 && ok "window amplitude a: $(val Xi_half_a "$D/m.txt") (theory 1.1674)" || bad "a $(val Xi_half_a "$D/m.txt")"
+near "$(val Xi_half_corr_beta "$D/m.txt")" 0.5 0.001 && near "$(val Xi_half_corr_a "$D/m.txt")" 1.16741 0.002 &&
+    near "$(val Xi_half_local_beta0 "$D/m.txt")" 0.5 0.001 &&
+    ok "corrected window fit: beta $(val Xi_half_corr_beta "$D/m.txt"), a $(val Xi_half_corr_a "$D/m.txt"); local beta0 $(val Xi_half_local_beta0 "$D/m.txt")" ||
+    bad "corrected window fit: beta $(val Xi_half_corr_beta "$D/m.txt") a $(val Xi_half_corr_a "$D/m.txt")"
 near "$(val chi_ratio "$D/m.txt")" 2 0.01 && ok "chi-/chi+ = $(val chi_ratio "$D/m.txt")" || bad "chi ratio $(val chi_ratio "$D/m.txt")"
 near "$(val isotherm_c "$D/m.txt")" 3.1539 0.1 && ok "isotherm c = $(val isotherm_c "$D/m.txt")" || bad "isotherm $(val isotherm_c "$D/m.txt")"
 [ -f "$D/tsv/table.tsv" ] && [ "$(wc -l < "$D/tsv/table.tsv")" -eq 10 ] && head -n 1 "$D/tsv/table.tsv" | grep -q "^file	schema" &&
     ok "table.tsv: header + 9 rows" || bad "table.tsv"
-[ -f "$D/tsv/file000_steps.tsv" ] && [ -f "$D/tsv/mean_field_window.tsv" ] && [ -f "$D/tsv/file008_sidedness.tsv" ] &&
+[ -f "$D/tsv/file000_steps.tsv" ] && [ -f "$D/tsv/mean_field_window.tsv" ] && [ -f "$D/tsv/mean_field_window_local.tsv" ] && [ -f "$D/tsv/file008_sidedness.tsv" ] &&
     ok "per-file TSV tables" || bad "per-file TSV"
 "$A" --table "$D/hex.h5" "$D/hex_p0.h5" > "$D/table.tsv" && [ "$(wc -l < "$D/table.tsv")" -eq 3 ] && ok "--table" || bad "--table"
 

@@ -66,6 +66,44 @@ int main(void)
     double bad[2] = {1, -1};
     CHECK(ev_fit_power_law(2, bad, bad, NULL, &r) == EV_EINVAL, "non-positive data refused");
 
+    /* power law with the leading correction: exact data y = 0.8 x^0.7 (1 + 0.4 x),
+     * x = 0.001 ... 0.128, recovered; the local exponents of the same data tend
+     * to 0.7 as x -> 0 (beta_i = beta + b xm_i + O(x^2)); a pure power law
+     * gives beta_i = beta */
+    {
+        double x[8], yc[8], syc[8], xm[7], bl[7], be[7];
+        for (int i = 0; i < 8; i++) {
+            x[i] = 0.001 * pow(2.0, i);
+            yc[i] = 0.8 * pow(x[i], 0.7) * (1 + 0.4 * x[i]);
+            syc[i] = 1e-6 * yc[i];
+        }
+        ev_fit_corrected c;
+        CHECK(ev_fit_power_law_corrected(8, x, yc, NULL, &c) == EV_OK, "corrected fit: %s", ev_error_message());
+        CHECK_CLOSE(c.a, 0.8, 1e-9, "corrected amplitude");
+        CHECK_CLOSE(c.beta, 0.7, 1e-9, "corrected exponent");
+        CHECK_CLOSE(c.b, 0.4, 1e-7, "correction b");
+        CHECK(ev_fit_power_law_corrected(8, x, yc, syc, &c) == EV_OK && fabs(c.beta - 0.7) < 1e-9 &&
+                  c.beta_err > 0 && c.beta_err < 1e-5,
+              "weighted corrected fit: beta %g +- %g", c.beta, c.beta_err);
+        ev_fit_result plain;
+        ev_fit_power_law(8, x, yc, NULL, &plain);
+        CHECK(fabs(plain.b - 0.7) > 0.005, "the plain fit carries the correction (%g)", plain.b);
+        CHECK(ev_fit_power_law_corrected(2, x, yc, NULL, &c) == EV_EINVAL, "corrected fit needs 3 points");
+        ev_fit_local l;
+        CHECK(ev_fit_local_exponent(8, x, yc, syc, xm, bl, be, &l) == EV_OK, "local: %s", ev_error_message());
+        CHECK(bl[6] > bl[0] && bl[0] > 0.7, "local exponents grow with x: %g .. %g", bl[0], bl[6]);
+        CHECK_CLOSE(xm[0], 0.001 / log(2.0), 1e-15, "logarithmic mean of 0.001, 0.002");
+        CHECK(fabs(l.beta0 - 0.7) < 5e-4 && fabs(l.beta0 - 0.7) < fabs(bl[0] - 0.7) / 4, "beta0 = %.6f", l.beta0);
+        CHECK(fabs(l.slope - 0.4) < 0.05, "slope %g ~ b", l.slope);
+        CHECK(fabs(l.a0 / 0.8 - 1) < 1e-3, "a0 = %g", l.a0);
+        for (int i = 0; i < 8; i++) yc[i] = 0.8 * pow(x[i], 0.7);
+        CHECK(ev_fit_local_exponent(8, x, yc, NULL, xm, bl, be, &l) == EV_OK, "local, pure power law");
+        CHECK_CLOSE(bl[3], 0.7, 1e-12, "pure power law: local exponent = beta");
+        CHECK_CLOSE(l.beta0, 0.7, 1e-12, "pure power law: beta0");
+        double xs[3] = {0.01, 0.01, 0.02};
+        CHECK(ev_fit_local_exponent(3, xs, yc, NULL, xm, bl, be, &l) == EV_EINVAL, "equal x refused");
+    }
+
     /* polynomial */
     double x[6], z[6], c[3], e[3];
     for (int i = 0; i < 6; i++) {

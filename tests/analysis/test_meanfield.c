@@ -45,6 +45,37 @@ int main(void)
         ev_meanfield_free(m);
     }
 
+    /* the exact windows of Eq. 7 (hexagons, T = 0.001 ... 0.1, the paper's
+     * range): the plain fit is off by the finite-T correction, the fit with
+     * the correction to scaling and the local exponents' limit land on the
+     * theory, beta = 1/2 and a = 3^(2/3) 2^(-5/6) */
+    {
+        const double Ts[] = {0.1, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05}; /* any order */
+        ev_meanfield *m = ev_meanfield_alloc(q6);
+        for (int i = 0; i < 7; i++) {
+            double lo, hi;
+            CHECK(ev_theory_window(S0s + Ts[i], q6, 0, &lo, &hi) == 1, "window at T = %g", Ts[i]);
+            ev_meanfield_add_window(m, S0s + Ts[i], lo, 1e-6, hi, 1e-6);
+        }
+        ev_atable_section *s = ev_atable_alloc("mean_field");
+        int any = 0;
+        CHECK(ev_meanfield_write(m, s, &any) == EV_OK && any, "write: %s", ev_error_message());
+        const double a = ev_theory_xi_amplitude();
+        fprintf(stderr, "Eq. 7 windows, T = 0.001..0.1: plain beta %.5f a %.5f; corrected beta %.6f a %.6f b %.4f; "
+                "local beta0 %.6f a0 %.6f (theory a %.6f)\n", get(s, "Xi_half_beta"), get(s, "Xi_half_a"),
+                get(s, "Xi_half_corr_beta"), get(s, "Xi_half_corr_a"), get(s, "Xi_half_corr_b"),
+                get(s, "Xi_half_local_beta0"), get(s, "Xi_half_local_a0"), a);
+        CHECK(fabs(get(s, "Xi_half_a") / a - 1) > 0.01, "the plain fit's a is off by > 1%%");
+        CHECK(fabs(get(s, "Xi_half_corr_beta") / 0.5 - 1) < 1e-4, "corrected beta");
+        CHECK(fabs(get(s, "Xi_half_corr_a") / a - 1) < 1e-4, "corrected a");
+        CHECK(fabs(get(s, "Xi_half_local_beta0") / 0.5 - 1) < 1e-3, "local beta0");
+        CHECK(fabs(get(s, "Xi_half_local_a0") / a - 1) < 1e-3, "local a0");
+        CHECK_CLOSE(get(s, "window_T_min"), 0.001, 1e-12, "T range from");
+        CHECK_CLOSE(get(s, "window_T_max"), 0.1, 1e-12, "T range to");
+        ev_atable_free(s);
+        ev_meanfield_free(m);
+    }
+
     /* what qualifies from analysed sweeps */
     {
         ev_meanfield *m = ev_meanfield_alloc(q6);

@@ -163,6 +163,12 @@ qty = [
     ("amplitude a of \\|Ξ\\| = a T^β: Ξ−", f"3^(2/3) 2^(−5/6) = {C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_minus_a")),
     ("amplitude a: Ξ+", f"{C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_plus_a")),
     ("amplitude a: (ξ+ − ξ−)/2", f"{C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_half_a")),
+    ("β of (ξ+ − ξ−)/2 = a T^β (1 + b T)", "1/2", lambda m: pm(m, "Xi_half_corr_beta", 5)),
+    ("a of (ξ+ − ξ−)/2 = a T^β (1 + b T)", f"{C.WINDOW_A:.4f}", lambda m: pm(m, "Xi_half_corr_a", 5)),
+    ("correction b", "", lambda m: pm(m, "Xi_half_corr_b")),
+    ("local exponent d ln Ξ / d ln T, T → 0", "1/2", lambda m: pm(m, "Xi_half_local_beta0", 5)),
+    ("window T range", "", lambda m: f"{m['window_T_min']:g} – {m['window_T_max']:g}"
+     if C.finite(m.get("window_T_min")) else "—"),
     ("χ− \\|T\\| (T < 0)", f"−3^(1/4)/(4√2) = {C.CHI_MINUS_A:.4f}", lambda m: f(m.get("chi_minus_amplitude"))),
     ("χ+ T (T > 0)", f"−3^(1/4)/(8√2) = {C.CHI_PLUS_A:.4f}", lambda m: f(m.get("chi_plus_amplitude"))),
     ("χ−/χ+", "2", lambda m: f(m.get("chi_ratio"))),
@@ -172,6 +178,11 @@ qty = [
 ]
 for name, paper, fn in qty:
     w(f"| {name} | {paper} | " + " | ".join(fn(m) for m in mfs) + " |")
+w("")
+w("Window fits, all on the T range above: a T^β by gsl_fit_wlinear on logs (weights from the half "
+  "brackets); a T^β (1 + b T), the leading correction to scaling of the half width, by nonlinear least "
+  "squares (gsl_multifit_nlinear) on logs with the same weights; the local exponent between neighbouring T "
+  "at their logarithmic mean, extrapolated to T → 0 by a straight line in T.")
 w("")
 w("The two branches Ξ− and Ξ+ separately carry the O(T) asymmetry of the expansion (the cubic term "
   "a3 ∝ T), so their exponents straddle 1/2 over a finite T range; the half width (ξ+ − ξ−)/2 cancels it "
