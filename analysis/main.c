@@ -21,6 +21,8 @@
 typedef struct {
     const char *out, *tsv;
     int json, table, quiet;
+    int ensemble;       /* --ensemble: aggregate the files as samples */
+    const char *label;  /* --label: the ensemble's level */
     double threshold;
     long bins;
     long step;        /* -1: not given */
@@ -49,6 +51,10 @@ static void usage(void)
            "  --tsv DIR         write every table as tab-separated text into DIR (created)\n"
            "  --json            summary as JSON instead of key: value lines\n"
            "  --table           print only the cross-file table (TSV, one row a file)\n"
+           "  --ensemble        the files are p0 sweeps of independent samples of one level and\n"
+           "                    size: per-sample d, P(4), q_min, q* and their mean, sd, se (the\n"
+           "                    outputs hold only the ensemble; --tsv: ensemble.tsv, ensemble_samples.tsv)\n"
+           "  --label L         the ensemble's level (column 'level')\n"
            "  --threshold X     compatibility threshold on max_k |p_k-p0| (default %g)\n"
            "  --bins N          histogram bins (default 50)\n"
            "  --step I          sweep row for the cell-area/p distributions (default: last row)\n"
@@ -229,8 +235,14 @@ static void warn(const options *o, const char *file, const char *msg)
     if (!o->quiet) fprintf(stderr, PROG ": warning: %s: %s\n", file, msg);
 }
 
+/* where each analysed sweep goes besides its own section */
+typedef struct {
+    ev_meanfield *mf;
+    ev_ensemble *ens; /* NULL without --ensemble */
+} sinks;
+
 static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, const options *o, const char *name,
-                     ev_meanfield *mf)
+                     const sinks *to)
 {
     ev_sweep_analysis_result *r = NULL;
     int st = ev_sweep_analysis_check(d, o->threshold);
@@ -238,7 +250,8 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
     st = ev_sweep_analysis_run(d, o->threshold, isnan(o->q_star) ? NAN : o->q_star, (int)o->step, o->xi_pick,
                                    (size_t)o->bins, &r);
     if (st) return st;
-    TRY(ev_meanfield_add(mf, d, r));
+    TRY(ev_meanfield_add(to->mf, d, r));
+    if (to->ens) TRY(ev_ensemble_add(to->ens, name, d, r));
     TRY(ev_atable_str(s, "model", d->model));
     TRY(ev_atable_str(s, "control", d->control_name));
     TRY(ev_atable_int(s, "n_rows", d->n));
@@ -367,9 +380,9 @@ done:
     return st;
 }
 
-/* Analyse one file into a new section; a sweep also goes into the
- * mean-field checks mf. */
-static int analyze_file(const char *path, const options *o, ev_meanfield *mf, ev_atable_section **out)
+/* Analyse one file into a new section; a sweep also goes to the mean-field
+ * checks and the ensemble. */
+static int analyze_file(const char *path, const options *o, const sinks *to, ev_atable_section **out)
 {
     *out = NULL;
     const char *name = strcmp(path, "-") == 0 ? "<stdin>" : path;
@@ -403,12 +416,16 @@ static int analyze_file(const char *path, const options *o, ev_meanfield *mf, ev
     TRY(ev_atable_str(s, "file", name));
     TRY(ev_atable_str(s, "schema", schema));
     TRY(ev_atable_int(s, "schema_version", version));
+    if (is_tissue && o->ensemble) {
+        st = ev_error_set(EV_EINVAL, "--ensemble takes p0 sweep files (epivae-sweep); this is a tissue");
+        goto done;
+    }
     if (is_tissue) {
         if ((st = ev_tissue_read(f, &t))) goto done;
         st = add_tissue(s, t, o, 1);
     } else {
         if ((st = ev_sweep_analysis_read(f, &d))) goto done;
-        st = add_sweep(s, d, o, name, mf);
+        st = add_sweep(s, d, o, name, to);
     }
 done:
     H5Fclose(f);
@@ -497,8 +514,9 @@ static int make_dir(const char *dir)
     return EV_OK;
 }
 
+/* -o: the files, table and mean field, or (--ensemble) only the ensemble ens */
 static int write_h5(const options *o, ev_atable_section **secs, int nf, ev_atable_section *tab,
-                    ev_atable_section *mf, int argc, char **argv)
+                    ev_atable_section *mf, const ev_atable_section *ens, int argc, char **argv)
 {
     ev_h5out *out;
     int st = ev_h5out_open(o->out, &out);
@@ -512,7 +530,9 @@ static int write_h5(const options *o, ev_atable_section **secs, int nf, ev_atabl
     if (!st) st = ev_h5_attr_write_double(f, "q_star", o->q_star);
     if (!st) st = ev_h5_attr_write_double(f, "sk_spacing", o->sk_spacing);
     if (!st) st = ev_h5_attr_write_int(f, "n_files", nf);
-    if (!st) {
+    if (!st && ens) {
+        st = ev_atable_write_h5(f, "ensemble", ens);
+    } else if (!st) {
         hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
         H5Pset_obj_track_times(gcpl, 0);
         hid_t g = H5Gcreate2(f, "files", H5P_DEFAULT, gcpl, H5P_DEFAULT);
@@ -525,13 +545,25 @@ static int write_h5(const options *o, ev_atable_section **secs, int nf, ev_atabl
         }
         if (g >= 0) H5Gclose(g);
     }
-    if (!st) st = ev_atable_write_h5(f, "table", tab);
-    if (!st && mf) st = ev_atable_write_h5(f, "mean_field", mf);
+    if (!st && !ens) st = ev_atable_write_h5(f, "table", tab);
+    if (!st && !ens && mf) st = ev_atable_write_h5(f, "mean_field", mf);
     if (st) {
         ev_h5out_abort(out);
         return st;
     }
     return ev_h5out_commit(out);
+}
+
+/* --tsv DIR: ensemble.tsv (one row) and ensemble_samples.tsv */
+static int write_ensemble_tsv(const char *dir, const ev_atable_section *ens)
+{
+    char path[4096];
+    int st = make_dir(dir);
+    if (st) return st;
+    snprintf(path, sizeof path, "%s/ensemble.tsv", dir);
+    if ((st = ev_atable_write_tsv_row(path, ens))) return st;
+    snprintf(path, sizeof path, "%s/ensemble_samples.tsv", dir);
+    return ev_atable_write_tsv_table(path, ens, "samples");
 }
 
 static int write_tsv(const char *dir, ev_atable_section **secs, int nf, const ev_atable_section *mf)
@@ -552,11 +584,19 @@ static int write_tsv(const char *dir, ev_atable_section **secs, int nf, const ev
     return mf ? ev_atable_write_tsv(dir, "mean_field_", mf) : EV_OK;
 }
 
-/* The summary on txt: the table (--table), JSON (--json) or key: value text. */
-static int write_summary(FILE *txt, const options *o, ev_atable_section **secs, int nf, const ev_atable_section *mf)
+/* The summary on txt: the table (--table), JSON (--json) or key: value text;
+ * with --ensemble (ens) only the ensemble. */
+static int write_summary(FILE *txt, const options *o, ev_atable_section **secs, int nf, const ev_atable_section *mf,
+                         const ev_atable_section *ens)
 {
     int st = EV_OK;
-    if (o->table) {
+    if (ens && o->json) {
+        fputs("{\n  \"ensemble\": ", txt);
+        st = ev_atable_write_json(txt, ens, "  ");
+        fputs("\n}\n", txt);
+    } else if (ens) {
+        st = ev_atable_write_text(txt, ens);
+    } else if (o->table) {
         print_table_tsv(txt, secs, nf);
     } else if (o->json) {
         fputs("{\n  \"files\": [\n    ", txt);
@@ -588,7 +628,7 @@ int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     ev_h5_init();
-    options o = {NULL, NULL, 0, 0, 0, EV_SWEEP_ANALYSIS_THRESHOLD, 50, -1, NAN, NAN, 0.1};
+    options o = {NULL, NULL, 0, 0, 0, 0, "", EV_SWEEP_ANALYSIS_THRESHOLD, 50, -1, NAN, NAN, 0.1};
     /* static: reachable (not a leak) when an option error exits from inside the loop */
     static const char **files;
     files = malloc((size_t)argc * sizeof *files);
@@ -611,6 +651,10 @@ int main(int argc, char **argv)
             o.json = 1;
         } else if (strcmp(a, "--table") == 0) {
             o.table = 1;
+        } else if (strcmp(a, "--ensemble") == 0) {
+            o.ensemble = 1;
+        } else if (strcmp(a, "--label") == 0) {
+            o.label = NEXT();
         } else if (strcmp(a, "--threshold") == 0) {
             o.threshold = ev_opt_positive(PROG, a, NEXT());
         } else if (strcmp(a, "--bins") == 0) {
@@ -641,29 +685,38 @@ int main(int argc, char **argv)
     if (nf == 0) ev_usage_error(PROG, "no input file");
     if (nf > MAX_FILES) ev_usage_error(PROG, "at most %d files", MAX_FILES);
     if (o.step >= 0 && !isnan(o.xi_pick)) ev_usage_error(PROG, "--step and --xi exclude each other");
+    if (o.ensemble && o.table) ev_usage_error(PROG, "--ensemble and --table exclude each other");
+    if (*o.label && !o.ensemble) ev_usage_error(PROG, "--label needs --ensemble");
 
     ev_atable_section **secs = calloc((size_t)nf, sizeof *secs);
     ev_atable_section *tab = ev_atable_alloc("table"), *mf = ev_atable_alloc("mean_field");
-    ev_meanfield *mfa = ev_meanfield_alloc(isnan(o.q_star) ? ev_theory_q6() : o.q_star);
-    int st = (!secs || !tab || !mf || !mfa) ? ev_error_set(EV_ENOMEM, "out of memory") : EV_OK;
-    for (int i = 0; i < nf && !st; i++) st = analyze_file(files[i], &o, mfa, &secs[i]);
+    sinks to = {ev_meanfield_alloc(isnan(o.q_star) ? ev_theory_q6() : o.q_star),
+                o.ensemble ? ev_ensemble_alloc() : NULL};
+    ev_atable_section *ens = o.ensemble ? ev_atable_alloc("ensemble") : NULL;
+    int st = (!secs || !tab || !mf || !to.mf || (o.ensemble && (!to.ens || !ens)))
+                 ? ev_error_set(EV_ENOMEM, "out of memory")
+                 : EV_OK;
+    for (int i = 0; i < nf && !st; i++) st = analyze_file(files[i], &o, &to, &secs[i]);
     int have_mf = 0;
-    if (!st) st = build_table(secs, nf, tab);
-    if (!st) st = ev_meanfield_write(mfa, mf, &have_mf);
+    if (!st && ens) st = ev_ensemble_write(to.ens, o.label, ens);
+    if (!st && !ens) st = build_table(secs, nf, tab);
+    if (!st && !ens) st = ev_meanfield_write(to.mf, mf, &have_mf);
     if (st) {
         ev_report_error(PROG);
         goto fail;
     }
 
     FILE *txt = (o.out && strcmp(o.out, "-") == 0) ? stderr : stdout;
-    if ((o.out && (st = write_h5(&o, secs, nf, tab, have_mf ? mf : NULL, argc, argv))) ||
-        (o.tsv && (st = write_tsv(o.tsv, secs, nf, have_mf ? mf : NULL))) ||
-        (st = write_summary(txt, &o, secs, nf, have_mf ? mf : NULL)))
+    if ((o.out && (st = write_h5(&o, secs, nf, tab, have_mf ? mf : NULL, ens, argc, argv))) ||
+        (o.tsv && (st = ens ? write_ensemble_tsv(o.tsv, ens) : write_tsv(o.tsv, secs, nf, have_mf ? mf : NULL))) ||
+        (st = write_summary(txt, &o, secs, nf, have_mf ? mf : NULL, ens)))
         ev_report_error(PROG);
 fail:
     for (int i = 0; secs && i < nf; i++) ev_atable_free(secs[i]);
     free(secs);
-    ev_meanfield_free(mfa);
+    ev_meanfield_free(to.mf);
+    ev_ensemble_free(to.ens);
+    ev_atable_free(ens);
     free(files);
     ev_atable_free(tab);
     ev_atable_free(mf);

@@ -39,5 +39,6 @@
 #include "ev_sweep_analysis.h" /* sweep reader, q_min, q*, windows, energies */
 #include "ev_fit.h"            /* power-law and polynomial fits, mean-field checks */
 #include "ev_meanfield.h"      /* the mean-field checks over several sweeps */
+#include "ev_ensemble.h"       /* aggregates over independent samples */
 
 #endif

@@ -167,11 +167,36 @@ int ev_atable_table(ev_atable_section *s, const char *name, int ncol, const char
     return EV_OK;
 }
 
-int ev_atable_table_strcol(ev_atable_section *s, const char *name, const char *col, const char *const *values)
+/* the last table called name, or NULL */
+static table *find_table(const ev_atable_section *s, const char *name)
 {
     table *t = NULL;
     for (int i = 0; i < s->ntb; i++)
         if (strcmp(s->tb[i].name, name) == 0) t = &s->tb[i];
+    return t;
+}
+
+int ev_atable_table_set_strings(ev_atable_section *s, const char *name, const char *col, const char *const *values)
+{
+    table *t = find_table(s, name);
+    if (!t) return ev_error_set(EV_EINVAL, "no table %s", name);
+    int c = 0;
+    while (c < t->ncol && strcmp(t->names[c], col) != 0) c++;
+    if (c == t->ncol) return ev_error_set(EV_EINVAL, "table %s has no column %s", name, col);
+    if (t->strs[c]) return ev_error_set(EV_EINVAL, "column %s of table %s holds strings already", col, name);
+    t->strs[c] = calloc(t->nrow + 1, sizeof(char *));
+    if (!t->strs[c]) return ev_error_set(EV_ENOMEM, "out of memory");
+    for (size_t r = 0; r < t->nrow; r++) {
+        t->cols[c][r] = NAN;
+        t->strs[c][r] = strdup(values[r] ? values[r] : "");
+        if (!t->strs[c][r]) return ev_error_set(EV_ENOMEM, "out of memory");
+    }
+    return EV_OK;
+}
+
+int ev_atable_table_strcol(ev_atable_section *s, const char *name, const char *col, const char *const *values)
+{
+    table *t = find_table(s, name);
     if (!t) return ev_error_set(EV_EINVAL, "no table %s", name);
     char **nn = realloc(t->names, (size_t)(t->ncol + 1) * sizeof *nn);
     if (!nn) return ev_error_set(EV_ENOMEM, "out of memory");
@@ -361,6 +386,33 @@ static FILE *open_tsv(const char *dir, const char *prefix, const char *name, cha
     return fopen(path, "w");
 }
 
+/* a scalar's value as TSV text (numbers %.10g, nan/inf) */
+static void put_scalar(FILE *f, const scalar *x)
+{
+    if (x->kind == KIND_NUM) put_num(f, x->num);
+    else if (x->kind == KIND_INT) fprintf(f, "%lld", (long long)x->i);
+    else fputs(x->str, f);
+}
+
+/* table t into the open file f (header, then rows; numbers %.17g), closed here */
+static int put_table(FILE *f, const table *t, const char *path)
+{
+    for (int c = 0; c < t->ncol; c++) fprintf(f, "%s%s", c ? "\t" : "", t->names[c]);
+    fputc('\n', f);
+    for (size_t r = 0; r < t->nrow; r++) {
+        for (int c = 0; c < t->ncol; c++) {
+            if (c) fputc('\t', f);
+            double v = t->cols[c][r];
+            if (t->strs[c]) fputs(t->strs[c][r], f);
+            else if (isfinite(v)) fprintf(f, "%.17g", v);
+            else put_num(f, v);
+        }
+        fputc('\n', f);
+    }
+    if ((ferror(f) | fclose(f)) != 0) return ev_error_set(EV_EIO, "cannot write %s", path);
+    return EV_OK;
+}
+
 int ev_atable_write_tsv(const char *dir, const char *prefix, const ev_atable_section *s)
 {
     char path[4096];
@@ -368,31 +420,42 @@ int ev_atable_write_tsv(const char *dir, const char *prefix, const ev_atable_sec
     if (!f) return ev_error_set(EV_EIO, "cannot write %s: %s", path, strerror(errno));
     fputs("key\tvalue\n", f);
     for (int i = 0; i < s->nsc; i++) {
-        const scalar *x = &s->sc[i];
-        fprintf(f, "%s\t", x->key);
-        if (x->kind == KIND_NUM) put_num(f, x->num);
-        else if (x->kind == KIND_INT) fprintf(f, "%lld", (long long)x->i);
-        else fputs(x->str, f);
+        fprintf(f, "%s\t", s->sc[i].key);
+        put_scalar(f, &s->sc[i]);
         fputc('\n', f);
     }
     if (fclose(f) != 0) return ev_error_set(EV_EIO, "cannot write %s", path);
     for (int i = 0; i < s->ntb; i++) {
-        const table *t = &s->tb[i];
-        f = open_tsv(dir, prefix, t->name, path, sizeof path);
+        f = open_tsv(dir, prefix, s->tb[i].name, path, sizeof path);
         if (!f) return ev_error_set(EV_EIO, "cannot write %s: %s", path, strerror(errno));
-        for (int c = 0; c < t->ncol; c++) fprintf(f, "%s%s", c ? "\t" : "", t->names[c]);
-        fputc('\n', f);
-        for (size_t r = 0; r < t->nrow; r++) {
-            for (int c = 0; c < t->ncol; c++) {
-                if (c) fputc('\t', f);
-                double v = t->cols[c][r];
-                if (t->strs[c]) fputs(t->strs[c][r], f);
-                else if (isfinite(v)) fprintf(f, "%.17g", v);
-                else put_num(f, v);
-            }
-            fputc('\n', f);
-        }
-        if (fclose(f) != 0) return ev_error_set(EV_EIO, "cannot write %s", path);
+        int st = put_table(f, &s->tb[i], path);
+        if (st) return st;
     }
     return EV_OK;
+}
+
+int ev_atable_write_tsv_row(const char *path, const ev_atable_section *s)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return ev_error_set(EV_EIO, "cannot write %s: %s", path, strerror(errno));
+    for (int i = 0; i < s->nsc; i++) fprintf(f, "%s%s", i ? "\t" : "", s->sc[i].key);
+    fputc('\n', f);
+    for (int i = 0; i < s->nsc; i++) {
+        const scalar *x = &s->sc[i];
+        if (i) fputc('\t', f);
+        if (x->kind == KIND_NUM && isfinite(x->num)) fprintf(f, "%.17g", x->num);
+        else put_scalar(f, x);
+    }
+    fputc('\n', f);
+    if ((ferror(f) | fclose(f)) != 0) return ev_error_set(EV_EIO, "cannot write %s", path);
+    return EV_OK;
+}
+
+int ev_atable_write_tsv_table(const char *path, const ev_atable_section *s, const char *name)
+{
+    const table *t = find_table(s, name);
+    if (!t) return ev_error_set(EV_EINVAL, "no table %s", name);
+    FILE *f = fopen(path, "w");
+    if (!f) return ev_error_set(EV_EIO, "cannot write %s: %s", path, strerror(errno));
+    return put_table(f, t, path);
 }

@@ -9,7 +9,8 @@
  *   HDF5  a group: scalars as attributes, table T as group T with one float64
  *         dataset per column (shape [nrows]);
  *   TSV   one file <dir>/<prefix><table>.tsv per table (header line of column
- *         names, then rows) and <dir>/<prefix>summary.tsv (key<TAB>value).
+ *         names, then rows) and <dir>/<prefix>summary.tsv (key<TAB>value);
+ *         or single files: the scalars as one row, one table.
  * String columns: HDF5 variable-length UTF-8 datasets, JSON strings, TSV text.
  * Non-finite numbers are written as nan/inf in text and TSV, null in JSON.
  * Ownership: a section owns copies of everything added to it. */
@@ -39,6 +40,10 @@ int ev_atable_table(ev_atable_section *s, const char *name, int ncol, const char
 /* Add a string column to the existing table `name` (values[nrow]). */
 int ev_atable_table_strcol(ev_atable_section *s, const char *name, const char *col, const char *const *values);
 
+/* Make the existing number column col of table name a string column
+ * holding values[nrow] (so a string column can stand first). */
+int ev_atable_table_set_strings(ev_atable_section *s, const char *name, const char *col, const char *const *values);
+
 /* Look a scalar up: 1 and *v if key is a number or integer, else 0. */
 int ev_atable_get_num(const ev_atable_section *s, const char *key, double *v);
 /* The string value of key, or NULL. */
@@ -49,5 +54,9 @@ int ev_atable_write_text(FILE *f, const ev_atable_section *s);
 int ev_atable_write_json(FILE *f, const ev_atable_section *s, const char *indent);
 int ev_atable_write_h5(hid_t loc, const char *group, const ev_atable_section *s);
 int ev_atable_write_tsv(const char *dir, const char *prefix, const ev_atable_section *s);
+/* One TSV file: the scalars as one row under a header line of their keys
+ * (numbers %.17g), or the table name (as in ev_atable_write_tsv). */
+int ev_atable_write_tsv_row(const char *path, const ev_atable_section *s);
+int ev_atable_write_tsv_table(const char *path, const ev_atable_section *s, const char *name);
 
 #endif

@@ -10,3 +10,7 @@ test('test_analyze_cli', find_program('test_analyze_cli.sh'),
 test('test_pipeline', find_program('test_pipeline.sh'),
   args : [epivae_generate.full_path(), relax3d_exe.full_path(), epivae_analyze.full_path()],
   depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'analysis')
+# --ensemble over real p0 sweeps of three 8x8 samples, aggregates recomputed in Python
+test('test_ensemble', find_program('test_ensemble.sh'),
+  args : [epivae_generate.full_path(), relax3d_exe.full_path(), epivae_analyze.full_path()],
+  depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'analysis', timeout : 300)

@@ -7,12 +7,8 @@
 set -u
 A=$1
 W=$2
-PY=/usr/bin/python3
-D=$(mktemp -d /tmp/ev_test_cli_XXXXXX)
-trap 'rm -rf "$D"' EXIT
-fails=0
-ok() { echo "ok: $1"; }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
+TEST_TAG=cli
+. "$(dirname "$0")/testlib.sh"
 # value of "key: value" in file $2
 val() { sed -n "s/^$1: //p" "$2" | head -n 1; }
 # |a - b| <= tol
@@ -102,5 +98,4 @@ done
 "$A" --help | grep -q "^Usage: epivae-analyze" && ok "--help" || bad "--help"
 "$A" --version | grep -q "^epivae-analyze " && ok "--version" || bad "--version"
 
-echo "$fails failure(s)"
-[ $fails -eq 0 ]
+finish
