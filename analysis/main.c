@@ -95,17 +95,6 @@ static int add_hist(ev_atable_section *s, const char *name, const gsl_histogram 
     return st;
 }
 
-/* "5:0.12 6:0.7 ..." for n in [lo, hi] */
-static void nlist(char *buf, size_t size, int lo, int hi, const double *v)
-{
-    size_t k = 0;
-    buf[0] = '\0';
-    for (int n = lo; n <= hi && k < size; n++) {
-        if (isnan(v[n])) continue;
-        k += (size_t)snprintf(buf + k, size - k, "%s%d:%.6g", k ? " " : "", n, v[n]);
-    }
-}
-
 static int add_sidedness(ev_atable_section *s, const char *name, const ev_tissue_stats *ts)
 {
     int m = ts->n_hi - ts->n_lo + 1;
@@ -141,7 +130,7 @@ static int add_tissue(ev_atable_section *s, const ev_tissue *t, const options *o
     TRY(ev_atable_num(s, "d", ts->d));
     TRY(ev_atable_num(s, "mean_n", ts->mean_n));
     TRY(ev_atable_num(s, "mu2", ts->mu2));
-    nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->P);
+    ev_tissue_stats_nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->P);
     TRY(ev_atable_str(s, "P_n", buf));
     TRY(ev_atable_num(s, "psi6_local", ts->psi6_local));
     TRY(ev_atable_num(s, "psi6_global", ts->psi6_global));
@@ -156,9 +145,9 @@ static int add_tissue(ev_atable_section *s, const ev_tissue *t, const options *o
             if (ts->count[n]) wsum += ts->P[n] * n * ts->aboav_m[n];
         TRY(ev_atable_num(s, "aboav_weaire_sum", wsum)); /* = <n^2> (Weaire) */
         TRY(ev_atable_num(s, "mean_n2", ts->mu2 + ts->mean_n * ts->mean_n));
-        nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->lewis_area);
+        ev_tissue_stats_nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->lewis_area);
         TRY(ev_atable_str(s, "lewis_area_n", buf));
-        nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->aboav_m);
+        ev_tissue_stats_nlist(buf, sizeof buf, ts->n_lo, ts->n_hi, ts->aboav_m);
         TRY(ev_atable_str(s, "aboav_m_n", buf));
         TRY(ev_atable_num(s, "area_mean", ts->area_mean));
         TRY(ev_atable_num(s, "area_sd", ts->area_sd));
@@ -402,7 +391,8 @@ static int analyze_file(const char *path, const options *o, const sinks *to, ev_
         goto done;
     }
     int is_tissue = strcmp(schema, EV_TISSUE_SCHEMA) == 0, is_sweep = strcmp(schema, EV_SWEEP_SCHEMA) == 0;
-    if (!is_tissue && !is_sweep) {
+    int is_kept = o->ensemble && strcmp(schema, ANALYSIS_SCHEMA) == 0; /* an earlier --ensemble -o */
+    if (!is_tissue && !is_sweep && !is_kept) {
         st = ev_error_set(EV_ESCHEMA, "schema is '%s'; " PROG " reads epivae-tissue and epivae-sweep files", schema);
         goto done;
     }
@@ -417,10 +407,12 @@ static int analyze_file(const char *path, const options *o, const sinks *to, ev_
     TRY(ev_atable_str(s, "schema", schema));
     TRY(ev_atable_int(s, "schema_version", version));
     if (is_tissue && o->ensemble) {
-        st = ev_error_set(EV_EINVAL, "--ensemble takes p0 sweep files (epivae-sweep); this is a tissue");
+        st = ev_error_set(EV_EINVAL, "--ensemble takes p0 sweeps (epivae-sweep) or earlier --ensemble outputs; this is a tissue");
         goto done;
     }
-    if (is_tissue) {
+    if (is_kept) {
+        st = ev_ensemble_read(f, to->ens);
+    } else if (is_tissue) {
         if ((st = ev_tissue_read(f, &t))) goto done;
         st = add_tissue(s, t, o, 1);
     } else {

@@ -2,6 +2,7 @@
 #include "ev_ensemble.h"
 
 #include "ev_error.h"
+#include "ev_theory.h"
 #include "ev_tissue_stats.h"
 
 #include <math.h>
@@ -23,7 +24,10 @@ ev_ensemble *ev_ensemble_alloc(void)
 void ev_ensemble_free(ev_ensemble *e)
 {
     if (!e) return;
-    for (size_t i = 0; i < e->n; i++) free((char *)e->s[i].file);
+    for (size_t i = 0; i < e->n; i++) {
+        free((char *)e->s[i].file);
+        free((char *)e->s[i].P_n);
+    }
     free(e->s);
     free(e);
 }
@@ -42,10 +46,15 @@ int ev_ensemble_add_sample(ev_ensemble *e, const ev_ensemble_sample *s)
         e->s = ns;
         e->cap = cap;
     }
-    char *f = strdup(s->file ? s->file : "");
-    if (!f) return ev_error_set(EV_ENOMEM, "out of memory");
+    char *f = strdup(s->file ? s->file : ""), *pn = strdup(s->P_n ? s->P_n : "");
+    if (!f || !pn) {
+        free(f);
+        free(pn);
+        return ev_error_set(EV_ENOMEM, "out of memory");
+    }
     e->s[e->n] = *s;
-    e->s[e->n++].file = f;
+    e->s[e->n].file = f;
+    e->s[e->n++].P_n = pn;
     return EV_OK;
 }
 
@@ -58,8 +67,21 @@ int ev_ensemble_add(ev_ensemble *e, const char *file, const ev_sweep_analysis_da
     ev_tissue_stats *ts = NULL;
     int st = ev_tissue_stats_compute(d->input, 1, &ts);
     if (st) return st;
-    ev_ensemble_sample s = {file,     d->input->nc, ts->d,         ts->P[4],     (int)ts->count[4],
-                            r->q_min, r->q_star,    r->n_critical, r->n_capped};
+    char pn[1024];
+    ev_tissue_stats_nlist(pn, sizeof pn, ts->n_lo, ts->n_hi, ts->P);
+    int ok = isfinite(r->q_star);
+    ev_ensemble_sample s = {.file = file,
+                            .nc = d->input->nc,
+                            .d = ts->d,
+                            .p4 = ts->P[4],
+                            .n_quads = (int)ts->count[4],
+                            .q_min = r->q_min,
+                            .q_star = r->q_star,
+                            .xi_star = ok ? ev_theory_xi_star(r->q_star) : NAN,
+                            .S0_star = ok ? ev_theory_S0_star(r->q_star, 0.0) : NAN,
+                            .n_critical = r->n_critical,
+                            .n_capped = r->n_capped,
+                            .P_n = pn};
     ev_tissue_stats_free(ts);
     return ev_ensemble_add_sample(e, &s);
 }
@@ -82,14 +104,14 @@ static void moments(size_t m, const double *v, double *mean, double *sd, double 
     *se = k >= 2 ? *sd / sqrt((double)k) : NAN;
 }
 
-enum { NCOL = 8 };
+enum { NCOL = 13 }; /* columns of the samples table */
 
 int ev_ensemble_write(const ev_ensemble *e, const char *label, ev_atable_section *s)
 {
     size_t m = e->n;
     if (!m) return ev_error_set(EV_EINVAL, "an ensemble needs at least one sample");
     double *buf = malloc((NCOL + 1) * m * sizeof *buf);
-    const char **files = malloc(m * sizeof *files);
+    const char **files = malloc(3 * m * sizeof *files), **levels = files + m, **pns = files + 2 * m;
     int st = EV_OK;
     if (!buf || !files) {
         st = ev_error_set(EV_ENOMEM, "out of memory");
@@ -101,7 +123,9 @@ int ev_ensemble_write(const ev_ensemble *e, const char *label, ev_atable_section
     for (size_t i = 0; i < m; i++) {
         const ev_ensemble_sample *x = &e->s[i];
         files[i] = x->file;
-        c[0][i] = NAN; /* the file column, strings below */
+        levels[i] = label ? label : "";
+        pns[i] = x->P_n;
+        c[0][i] = c[10][i] = c[12][i] = NAN; /* file, level, P_n: strings below */
         c[1][i] = x->d;
         c[2][i] = x->p4;
         c[3][i] = x->n_quads;
@@ -109,6 +133,9 @@ int ev_ensemble_write(const ev_ensemble *e, const char *label, ev_atable_section
         c[5][i] = x->q_star;
         c[6][i] = x->n_critical;
         c[7][i] = x->n_capped;
+        c[8][i] = x->xi_star;
+        c[9][i] = x->S0_star;
+        c[11][i] = x->nc;
         qf[i] = x->n_quads ? NAN : x->q_star;
         n_crit += x->n_critical;
         n_cap += x->n_capped;
@@ -134,9 +161,12 @@ int ev_ensemble_write(const ev_ensemble *e, const char *label, ev_atable_section
         (st = ev_atable_int(s, "n_q_min", nq)) || (st = ev_atable_int(s, "n_q_star", ns)) ||
         (st = ev_atable_int(s, "n_q_star_quadfree", nf)))
         goto done;
-    const char *names[NCOL] = {"file", "d", "p4", "n_quads", "q_min", "q_star", "n_critical", "n_capped"};
+    const char *names[NCOL] = {"file",       "d",       "p4",      "n_quads", "q_min", "q_star", "n_critical",
+                               "n_capped",   "xi_star", "S0_star", "level",   "N",     "P_n"};
     if ((st = ev_atable_table(s, "samples", NCOL, names, m, (const double *const *)c)) ||
-        (st = ev_atable_table_set_strings(s, "samples", "file", files)))
+        (st = ev_atable_table_set_strings(s, "samples", "file", files)) ||
+        (st = ev_atable_table_set_strings(s, "samples", "level", levels)) ||
+        (st = ev_atable_table_set_strings(s, "samples", "P_n", pns)))
         goto done;
 done:
     free(buf);

@@ -63,4 +63,8 @@ int ev_tissue_stats_histogram(const double *x, size_t n, size_t bins, gsl_histog
 /* Mean and (population) standard deviation, minimum and maximum of x[0..n). */
 void ev_tissue_stats_moments(const double *x, size_t n, double *mean, double *sd, double *min, double *max);
 
+/* v[n] for n in [lo, hi] as text, "5:0.12 6:0.75 ..." (%.6g; NAN entries left
+ * out), into buf[size] (truncated to fit). */
+void ev_tissue_stats_nlist(char *buf, size_t size, int lo, int hi, const double *v);
+
 #endif

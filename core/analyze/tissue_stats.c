@@ -5,6 +5,7 @@
 #include "ev_geom.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,6 +23,16 @@ void ev_tissue_stats_moments(const double *x, size_t n, double *mean, double *sd
     if (sd) *sd = n ? sqrt(v / (double)n) : NAN;
     if (min) *min = n ? lo : NAN;
     if (max) *max = n ? hi : NAN;
+}
+
+void ev_tissue_stats_nlist(char *buf, size_t size, int lo, int hi, const double *v)
+{
+    size_t k = 0;
+    buf[0] = '\0';
+    for (int n = lo; n <= hi && k < size; n++) {
+        if (isnan(v[n])) continue;
+        k += (size_t)snprintf(buf + k, size - k, "%s%d:%.6g", k ? " " : "", n, v[n]);
+    }
 }
 
 int ev_tissue_stats_histogram(const double *x, size_t n, size_t bins, gsl_histogram **h)

@@ -4,7 +4,9 @@
 # --refine, and a fourth sweep too short to reach q* (its q* undefined).
 # The aggregates (-o HDF5, --tsv, --json) are checked against a recomputation
 # in Python: d, P(4), the quadrilateral count from each sweep's /input, q_min
-# and q* from the single-file analysis of each sweep. Then the refusals.
+# and q* from the single-file analysis of each sweep. The two-stage use (one
+# --ensemble -o per sample, then --ensemble over those files) gives the same
+# outputs. Then the refusals.
 # usage: test_ensemble.sh EPIVAE_GENERATE EPIVAE_RELAX3D EPIVAE_ANALYZE
 set -u
 G=$1 R=$2 A=$3
@@ -27,7 +29,7 @@ for f in $S; do "$A" --quiet -o "$D/$(basename "$f" .h5).single.h5" "$f" > /dev/
 "$A" --quiet --ensemble --label d0.437 --json $S > "$D/ens.json" || bad "ensemble --json"
 [ "$(wc -l < "$D/tsv/ensemble.tsv")" -eq 2 ] && [ "$(wc -l < "$D/tsv/ensemble_samples.tsv")" -eq 5 ] &&
     head -n 1 "$D/tsv/ensemble.tsv" | grep -q "^level	N	n_samples	d_mean	d_sd	d_se	q_min_mean	q_min_sd	q_min_se	q_star_mean	q_star_sd	q_star_se	frac_quads	n_quadfree	q_star_quadfree_mean	q_star_quadfree_sd	n_critical	n_capped" &&
-    head -n 1 "$D/tsv/ensemble_samples.tsv" | grep -q "^file	d	p4	n_quads	q_min	q_star	n_critical	n_capped$" &&
+    head -n 1 "$D/tsv/ensemble_samples.tsv" | grep -q "^file	d	p4	n_quads	q_min	q_star	n_critical	n_capped	" &&
     ok "ensemble.tsv: one row; ensemble_samples.tsv: one row a sample" || bad "TSV layout"
 
 $PY - "$D" <<'PYEOF' && ok "aggregates = the recomputation from /input and the single-file analyses" || bad "aggregates"
@@ -77,7 +79,12 @@ with h5py.File(f"{D}/ens.h5", "r") as f:
         same(e.attrs[k], v, "h5 " + k)
     t = e["samples"]
     for i, r in enumerate(rows):
-        assert s(t["file"][i]) == r["file"]
+        assert s(t["file"][i]) == r["file"] and s(t["level"][i]) == "d0.437" and t["N"][i] == 64
+        P = {int(a): float(b) for a, b in (x.split(":") for x in s(t["P_n"][i]).split())}
+        assert abs(P.get(4, 0) - r["p4"]) < 1e-6 and abs(sum(P.values()) - 1) < 1e-5, s(t["P_n"][i])
+        q = r["q_star"]
+        same(t["xi_star"][i], q / 4, "xi* = q*/4")
+        same(t["S0_star"][i], 3 * 2 ** (-1 / 3) * q ** (2 / 3), "S0* = 3 2^(-1/3) q*^(2/3)")
         for k in ("d", "p4", "n_quads", "q_min", "q_star", "n_critical", "n_capped"):
             same(t[k][i], float(r[k]), f"h5 samples {k} {i}")
 with open(f"{D}/tsv/ensemble.tsv") as fh:
@@ -100,13 +107,27 @@ print(f"d = {exp['d_mean']:.4f} +- {exp['d_se']:.4f}, q_min = {exp['q_min_mean']
 PYEOF
 grep -q "^N: 64$" "$D/ens.txt" && grep -q "^level: d0.437$" "$D/ens.txt" && ok "text summary" || bad "text summary"
 
-# refusals: a tissue, a xi sweep, a sweep without /input, another size (4x4); bad arguments
+# two stages: one small file per sample, then the ensemble of those (and a mix)
+K=""
+for f in $S; do
+    "$A" --quiet --ensemble --label d0.437 -o "$D/kept_$(basename "$f")" "$f" > /dev/null || bad "kept $f"
+    K="$K $D/kept_$(basename "$f")"
+done
+# shellcheck disable=SC2086
+"$A" --quiet --ensemble --label d0.437 --tsv "$D/tsv2" $K > "$D/ens2.txt" &&
+    cmp -s "$D/tsv/ensemble.tsv" "$D/tsv2/ensemble.tsv" && cmp -s "$D/tsv/ensemble_samples.tsv" "$D/tsv2/ensemble_samples.tsv" &&
+    cmp -s "$D/ens.txt" "$D/ens2.txt" && ok "two stages (kept samples) = one stage" || bad "two stages differ"
+"$A" --quiet --ensemble --label d0.437 --tsv "$D/tsv3" "$D/kept_s4.h5" "$D/s5.h5" "$D/kept_s6.h5" "$D/short.h5" > /dev/null &&
+    cmp -s "$D/tsv/ensemble.tsv" "$D/tsv3/ensemble.tsv" && ok "kept samples and sweeps mixed" || bad "mixed inputs"
+
+# refusals: a tissue, a xi sweep, a sweep without /input, another size (4x4),
+# an analysis file not written by --ensemble; bad arguments
 "$R" "$D/t4.h5" --model projected --S0 5.9 --xi-sweep 0.8:1.0:3 --quiet -o "$D/xi.h5" || bad "xi sweep"
 "$G" --preset hex --nx 4 --ny 4 --quiet -o "$D/hex.h5" &&
     "$R" "$D/hex.h5" --model projected --p0-sweep 3.6:3.7:2 --quiet -o "$D/s16.h5" || bad "4x4 sweep"
 cp "$D/s16.h5" "$D/noinput.h5" &&
     $PY -c "import h5py,sys; f=h5py.File(sys.argv[1],'a'); del f['input']" "$D/noinput.h5" || bad "noinput.h5"
-for f in t4.h5 xi.h5 noinput.h5 s16.h5; do
+for f in t4.h5 xi.h5 noinput.h5 s16.h5 s4.single.h5; do
     "$A" --quiet --ensemble -o "$D/out.h5" "$D/s4.h5" "$D/$f" > /dev/null 2> "$D/e.txt"
     rc=$?
     if [ $rc -eq 1 ] && [ "$(wc -l < "$D/e.txt")" -eq 1 ] && grep -q "$f" "$D/e.txt" && [ ! -e "$D/out.h5" ]; then
