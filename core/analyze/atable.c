@@ -206,6 +206,17 @@ static table *find_table(const ev_atable_section *s, const char *name)
     return t;
 }
 
+/* Column c of t (its strs[c] allocated) holds the strings values[nrow]; its numbers are NaN. */
+static int fill_strings(table *t, int c, const char *const *values)
+{
+    for (size_t r = 0; r < t->nrow; r++) {
+        t->cols[c][r] = NAN;
+        t->strs[c][r] = strdup(values[r] ? values[r] : "");
+        if (!t->strs[c][r]) return ev_error_set(EV_ENOMEM, "out of memory");
+    }
+    return EV_OK;
+}
+
 int ev_atable_table_set_strings(ev_atable_section *s, const char *name, const char *col, const char *const *values)
 {
     table *t = find_table(s, name);
@@ -216,12 +227,7 @@ int ev_atable_table_set_strings(ev_atable_section *s, const char *name, const ch
     if (t->strs[c]) return ev_error_set(EV_EINVAL, "column %s of table %s holds strings already", col, name);
     t->strs[c] = calloc(t->nrow + 1, sizeof(char *));
     if (!t->strs[c]) return ev_error_set(EV_ENOMEM, "out of memory");
-    for (size_t r = 0; r < t->nrow; r++) {
-        t->cols[c][r] = NAN;
-        t->strs[c][r] = strdup(values[r] ? values[r] : "");
-        if (!t->strs[c][r]) return ev_error_set(EV_ENOMEM, "out of memory");
-    }
-    return EV_OK;
+    return fill_strings(t, c, values);
 }
 
 int ev_atable_table_strcol(ev_atable_section *s, const char *name, const char *col, const char *const *values)
@@ -243,12 +249,7 @@ int ev_atable_table_strcol(ev_atable_section *s, const char *name, const char *c
     t->strs[c] = calloc(t->nrow + 1, sizeof(char *));
     t->ncol++;
     if (!t->names[c] || !t->cols[c] || !t->strs[c]) return ev_error_set(EV_ENOMEM, "out of memory");
-    for (size_t r = 0; r < t->nrow; r++) {
-        t->cols[c][r] = NAN;
-        t->strs[c][r] = strdup(values[r] ? values[r] : "");
-        if (!t->strs[c][r]) return ev_error_set(EV_ENOMEM, "out of memory");
-    }
-    return EV_OK;
+    return fill_strings(t, c, values);
 }
 
 int ev_atable_get_num(const ev_atable_section *s, const char *key, double *v)
@@ -479,6 +480,24 @@ static const col_desc col_descs[] = {
     {"susceptibility", "chi_gamma_neg", "1", "chi of the gamma < 0 branch", 0},
     {"susceptibility", "chi_T", "1", "chi |T|", 0},
     {"susceptibility", "theory_chi", "1", "mean-field chi", 0},
+    {"window_local", "T_lo", "1", "the lower of two neighbouring T", 0},
+    {"window_local", "T_hi", "1", "the higher of two neighbouring T", 0},
+    {"window_local", "T_mean", "1", "logarithmic mean of T_lo and T_hi", 0},
+    {"window_local", "beta_local", "1", "local exponent d ln Xi_half / d ln T between T_lo and T_hi", 0},
+    {"window_local", "beta_local_err", "1", "error of beta_local from the half brackets", 0},
+    {"samples", "file", "", "the sample's p0 sweep (or kept ensemble file) it came from", 0},
+    {"samples", "d", "1", "disorder d = 1 - f6 of the sample's /input", 0},
+    {"samples", "p4", "1", "fraction P(4) of quadrilaterals", 0},
+    {"samples", "n_quads", "", "number of quadrilaterals", 1},
+    {"samples", "q_min", "1", "smallest <p> over converged incompatible steps (NaN: undefined)", 0},
+    {"samples", "q_star", "1", "lowest p0 of the all-matching run reaching the highest p0 (NaN: undefined)", 0},
+    {"samples", "n_critical", "", "critical states of the sweep", 1},
+    {"samples", "n_capped", "", "capped states of the sweep", 1},
+    {"samples", "xi_star", "1", "xi* = q*/4 of the sample", 0},
+    {"samples", "S0_star", "1", "S0* = 3 2^(-1/3) q*^(2/3) of the sample", 0},
+    {"samples", "level", "", "the --label of the ensemble (disorder level)", 0},
+    {"samples", "N", "", "number of cells", 1},
+    {"samples", "P_n", "", "sidedness distribution P(n) as n:P pairs", 0},
 };
 
 static const col_desc *find_desc(const char *tab, const char *col)
