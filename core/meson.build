@@ -36,7 +36,8 @@ install_headers('epivae.h', 'ev_modules.h', ev_version_h,
         'generate/ev_ou.h', 'generate/ev_integrate.h', 'generate/ev_integrate_io.h',
         'relax/ev_relax.h',
         'analyze/ev_tissue_stats.h', 'analyze/ev_structure.h', 'analyze/ev_atable.h',
-        'analyze/ev_sweep_analysis.h', 'analyze/ev_fit.h'),
+        'analyze/ev_sweep_analysis.h', 'analyze/ev_fit.h', 'analyze/ev_meanfield.h',
+        'analyze/ev_ensemble.h'),
   subdir : 'epivae')
 
 # epivae.pc: `pkg-config --cflags --libs epivae`. The installed headers include <hdf5.h>,
