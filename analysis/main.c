@@ -29,9 +29,9 @@ typedef struct {
     double sk_spacing;
 } options;
 
-static void usage(void)
+static void usage(FILE *out)
 {
-    printf("Usage: " PROG " [options] FILE...\n"
+    fprintf(out, "Usage: " PROG " [options] FILE...\n"
            "Analyse epivae tissue files (schema epivae-tissue) and sweep files (epivae-sweep).\n"
            "FILE '-' reads one file from standard input.\n\n"
            "Tissue: cell count, d = 1 - f6, P(n), <n>, area/perimeter/shape-index p = P/sqrt(A)\n"
@@ -44,8 +44,9 @@ static void usage(void)
            "  from xi sweeps at several S0, chi+- from free-box states against gamma, and the\n"
            "  critical isotherm at T = 0 (see docs/analysis.md).\n\n"
            "Options:\n"
-           "  -o FILE|-         write every table to an HDF5 file (schema epivae-analysis);\n"
-           "                    with '-' the file goes to stdout and the summary to stderr\n"
+           "  -o, --output FILE|-  write every table to an HDF5 file (schema epivae-analysis);\n"
+           "                    with '-' the file goes to stdout (refused when it is a terminal)\n"
+           "                    and the summary to stderr\n"
            "  --tsv DIR         write every table as tab-separated text into DIR (created)\n"
            "  --json            summary as JSON instead of key: value lines\n"
            "  --table           print only the cross-file table (TSV, one row a file)\n"
@@ -57,8 +58,9 @@ static void usage(void)
            "                    default: each sweep's measured q*, and q6 for the mean-field checks\n"
            "  --sk-spacing H    S(k) grid spacing in units of the cell spacing sqrt(area/nc) (default 0.1)\n"
            "  --quiet           no warnings on stderr\n"
-           "  --progress        accepted for uniformity (the analysis is fast)\n"
-           "  --help, --version\n",
+           "  --progress        one line per input file on stderr, and the time taken\n"
+           "  -h, --help, --version\n"
+           "Long options take --opt=value or --opt value and any unique prefix; -- ends the options.\n",
            EV_SWEEP_ANALYSIS_THRESHOLD);
 }
 
@@ -720,13 +722,16 @@ static int make_dir(const char *dir)
 }
 
 static int write_h5(const options *o, ev_atable_section **secs, int nf, ev_atable_section *tab,
-                    ev_atable_section *mf, int argc, char **argv)
+                    ev_atable_section *mf, const ev_cmd *command, const ev_cli *cli)
 {
+    char producer[256];
+    ev_cli_producer(PROG, producer, sizeof producer);
     ev_h5out *out;
     int st = ev_h5out_open(o->out, &out);
     if (st) return st;
     hid_t f = out->file;
-    st = ev_h5_write_provenance(f, ANALYSIS_SCHEMA, ANALYSIS_SCHEMA_VERSION, PROG " " EV_VERSION, argc, argv);
+    st = ev_h5_write_provenance(f, ANALYSIS_SCHEMA, ANALYSIS_SCHEMA_VERSION, producer, command->argc, command->argv);
+    if (!st) st = ev_h5_write_command(f, "command_line", cli->argc, cli->argv);
     if (!st) st = ev_h5_attr_write_double(f, "threshold", o->threshold);
     if (!st) st = ev_h5_attr_write_int(f, "bins", o->bins);
     if (!st) st = ev_h5_attr_write_int(f, "step", o->step);
@@ -756,71 +761,82 @@ static int write_h5(const options *o, ev_atable_section **secs, int nf, ev_atabl
     return ev_h5out_commit(out);
 }
 
+enum { O_TSV = 256, O_JSON, O_TABLE, O_THRESHOLD, O_BINS, O_STEP, O_XI, O_QSTAR, O_SKSP };
+
+static const ev_cli_opt opts[] = {
+    {"tsv", 1, O_TSV},   {"json", 0, O_JSON}, {"table", 0, O_TABLE}, {"threshold", 1, O_THRESHOLD},
+    {"bins", 1, O_BINS}, {"step", 1, O_STEP}, {"xi", 1, O_XI},       {"q-star", 1, O_QSTAR},
+    {"sk-spacing", 1, O_SKSP}, {NULL, 0, 0}};
+
+/* One option into the options (ev_cli_handler). */
+static void on_option(void *ctx, int id, const char *a, const char *v)
+{
+    options *o = ctx;
+    switch (id) {
+    case O_TSV: o->tsv = v; break;
+    case O_JSON: o->json = 1; break;
+    case O_TABLE: o->table = 1; break;
+    case O_THRESHOLD: o->threshold = ev_opt_positive(PROG, a, v); break;
+    case O_BINS: o->bins = ev_opt_long(PROG, a, v, 1, 1000000); break;
+    case O_STEP: o->step = ev_opt_long(PROG, a, v, 0, 1L << 30); break;
+    case O_XI: o->xi_pick = ev_opt_positive(PROG, a, v); break;
+    case O_QSTAR: o->q_star = ev_opt_positive(PROG, a, v); break;
+    case O_SKSP:
+        o->sk_spacing = ev_opt_positive(PROG, a, v);
+        if (o->sk_spacing > 0.5) ev_usage_error(PROG, "--sk-spacing must be at most 0.5, got '%s'", v);
+        break;
+    }
+}
+
+/* The effective command of the HDF5 output: the options that decide it,
+ * defaults included, and the files. */
+static void effective_command(const options *o, const char *const *files, int nf, ev_cmd *e)
+{
+    ev_cmd_word(e, PROG);
+    ev_cmd_double(e, "--threshold", o->threshold);
+    ev_cmd_long(e, "--bins", o->bins);
+    if (o->step >= 0) ev_cmd_long(e, "--step", o->step);
+    if (!isnan(o->xi_pick)) ev_cmd_double(e, "--xi", o->xi_pick);
+    if (!isnan(o->q_star)) ev_cmd_double(e, "--q-star", o->q_star);
+    ev_cmd_double(e, "--sk-spacing", o->sk_spacing);
+    if (o->out) ev_cmd_str(e, "-o", o->out);
+    ev_cmd_word(e, "--");
+    for (int i = 0; i < nf; i++) ev_cmd_word(e, files[i]);
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     ev_h5_init();
     options o = {NULL, NULL, 0, 0, 0, EV_SWEEP_ANALYSIS_THRESHOLD, 50, -1, NAN, NAN, 0.1};
-    /* static: reachable (not a leak) when an option error exits from inside the loop */
-    static const char **files;
-    files = malloc((size_t)argc * sizeof *files);
-    int nf = 0, nstdin = 0;
-    if (!files) return EV_EXIT_INPUT;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-#define NEXT() (i + 1 < argc ? argv[++i] : (ev_usage_error(PROG, "%s needs a value", a), (char *)NULL))
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            usage();
-            return EV_EXIT_OK;
-        } else if (strcmp(a, "--version") == 0) {
-            printf(PROG " " EV_VERSION "\n");
-            return EV_EXIT_OK;
-        } else if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            o.out = NEXT();
-        } else if (strcmp(a, "--tsv") == 0) {
-            o.tsv = NEXT();
-        } else if (strcmp(a, "--json") == 0) {
-            o.json = 1;
-        } else if (strcmp(a, "--table") == 0) {
-            o.table = 1;
-        } else if (strcmp(a, "--threshold") == 0) {
-            o.threshold = ev_opt_positive(PROG, a, NEXT());
-        } else if (strcmp(a, "--bins") == 0) {
-            o.bins = ev_opt_long(PROG, a, NEXT(), 1, 1000000);
-        } else if (strcmp(a, "--step") == 0) {
-            o.step = ev_opt_long(PROG, a, NEXT(), 0, 1L << 30);
-        } else if (strcmp(a, "--xi") == 0) {
-            o.xi_pick = ev_opt_positive(PROG, a, NEXT());
-        } else if (strcmp(a, "--q-star") == 0) {
-            o.q_star = ev_opt_positive(PROG, a, NEXT());
-        } else if (strcmp(a, "--sk-spacing") == 0) {
-            o.sk_spacing = ev_opt_positive(PROG, a, NEXT());
-            if (o.sk_spacing > 0.5) ev_usage_error(PROG, "--sk-spacing must be at most 0.5, got '%s'", argv[i]);
-        } else if (strcmp(a, "--quiet") == 0) {
-            o.quiet = 1;
-        } else if (strcmp(a, "--progress") == 0) {
-            /* nothing slow enough to show */
-        } else if (strcmp(a, "-") == 0) {
-            if (nstdin++) ev_usage_error(PROG, "standard input ('-') can be read only once");
-            files[nf++] = a;
-        } else if (a[0] == '-') {
-            ev_usage_error(PROG, "unknown option '%s'", a);
-        } else {
-            files[nf++] = a;
-        }
-#undef NEXT
-    }
+    /* static: reachable (not a leak) when an option error exits early */
+    static ev_cli cli = {.prog = PROG, .usage = usage};
+    int first = ev_cli_parse(&cli, argc, argv, opts, on_option, &o);
+    o.out = cli.output;
+    o.quiet = cli.quiet;
+    ev_cli_check_output(&cli);
+    const char **files = (const char **)argv + first;
+    int nf = argc - first, nstdin = 0;
+    for (int i = 0; i < nf; i++)
+        if (strcmp(files[i], "-") == 0 && nstdin++) ev_usage_error(PROG, "standard input ('-') can be read only once");
     if (nf == 0) ev_usage_error(PROG, "no input file");
     if (nf > MAX_FILES) ev_usage_error(PROG, "at most %d files", MAX_FILES);
     if (o.step >= 0 && !isnan(o.xi_pick)) ev_usage_error(PROG, "--step and --xi exclude each other");
+    ev_cmd eff;
+    ev_cmd_init(&eff);
+    effective_command(&o, files, nf, &eff);
+    const int show = cli.progress && !cli.quiet; /* --progress: one line per file on stderr */
 
     ev_atable_section **secs = calloc((size_t)nf, sizeof *secs);
     ev_sweep_analysis_data **data = calloc((size_t)nf, sizeof *data);
     ev_atable_section *tab = ev_atable_alloc("table"), *mf = ev_atable_alloc("mean_field");
-    int st = (!secs || !data || !tab || !mf) ? ev_error_set(EV_ENOMEM, "out of memory") : EV_OK;
+    int st = (!secs || !data || !tab || !mf) ? ev_error_set(EV_ENOMEM, "out of memory") : ev_cmd_check(&eff);
+    double t0 = ev_wall_time();
     for (int i = 0; i < nf && !st; i++) {
+        if (show) fprintf(stderr, "%s: file %d/%d: %s\n", PROG, i + 1, nf, files[i]);
         st = analyze_file(files[i], &o, &secs[i], &data[i]);
     }
+    if (show && !st) fprintf(stderr, "%s: %d file%s analysed, %.2f s\n", PROG, nf, nf == 1 ? "" : "s", ev_wall_time() - t0);
     int have_mf = 0;
     if (!st) st = build_table(secs, nf, tab);
     if (!st) have_mf = mean_field(secs, data, nf, &o, mf, &st);
@@ -830,7 +846,7 @@ int main(int argc, char **argv)
     }
 
     FILE *txt = (o.out && strcmp(o.out, "-") == 0) ? stderr : stdout;
-    if (o.out && (st = write_h5(&o, secs, nf, tab, have_mf ? mf : NULL, argc, argv))) {
+    if (o.out && (st = write_h5(&o, secs, nf, tab, have_mf ? mf : NULL, &eff, &cli))) {
         ev_report_error(PROG);
         goto fail;
     }
@@ -889,7 +905,8 @@ fail:
     }
     free(secs);
     free(data);
-    free(files);
+    ev_cmd_free(&eff);
+    ev_cli_free(&cli);
     ev_atable_free(tab);
     ev_atable_free(mf);
     return st ? EV_EXIT_INPUT : EV_EXIT_OK;

@@ -14,7 +14,8 @@
 #include <unistd.h>
 
 static const char *prog = "epivae-generate";
-#define PRODUCER "epivae-generate " EV_VERSION
+
+enum { EV_EXIT_TARGET = 3 }; /* --target-d missed its tolerance (no output unless --keep-closest) */
 
 static const char usage_text[] =
     "Usage: epivae-generate [OPTIONS] -o FILE|-\n"
@@ -42,7 +43,9 @@ static const char usage_text[] =
     "                       | zero | keep | negate\n"
     "Target disorder:\n"
     "  --target-d D         melt once, then vary quench rate and quench seed until\n"
-    "                       |d - D| <= tolerance (exit 3 with the closest sample if not)\n"
+    "                       |d - D| <= tolerance; if not reached: exit 3, no output\n"
+    "  --keep-closest       with --target-d: if not reached, write the closest sample\n"
+    "                       (target_reached = 0), warn, and exit 0\n"
     "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
     "  --max-quads N        with --target-d: accept only samples with at most N\n"
     "                       quadrilaterals (default: any number)\n"
@@ -60,9 +63,13 @@ static const char usage_text[] =
     "  --checkpoint FILE    write the full state to FILE every --checkpoint-interval\n"
     "                       time units (50) and on SIGINT/SIGTERM (then exit 130/143)\n"
     "  --resume FILE        continue a checkpointed run; ends with the same output\n"
-    "  -o FILE|-            output file, - for standard output (required)\n"
+    "  -o, --output FILE|-  output file, - for standard output (required; refused\n"
+    "                       when standard output is a terminal)\n"
     "  --progress, --quiet  force / silence progress and summary on stderr\n"
-    "  --help, --version\n";
+    "  -h, --help, --version\n"
+    "Long options take --opt=value or --opt value and any unique prefix; -- ends the options.\n";
+
+static void usage(FILE *f) { fputs(usage_text, f); }
 
 /* ---- configuration ---- */
 
@@ -80,54 +87,34 @@ typedef struct config {
     const char *out, *checkpoint, *resume;
     double ck_interval;
     int progress, quiet;
+    int keep_closest;        /* --target-d missed: write the closest sample (exit 0) */
     /* which options were given explicitly */
     int set_rate;
+    const char *not_with_resume; /* the first option given that a --resume does not take */
 } config;
 
-/* Argument errors: usage error (exit 2), or, when re-parsing the command line
- * stored in a checkpoint, a bad-input error (exit 1). */
-static const char *reparse_file;
+enum {
+    O_PRESET = 256, O_NX, O_NY, O_QRATE, O_MELT, O_RELAX, O_SIGMA, O_TAU, O_KA, O_P0, O_DT, O_T1TH, O_T1LEN,
+    O_T1TEN, O_SEED, O_TARGET, O_DTOL, O_TMAX, O_MAXQ, O_QQLIM, O_MINSIDE, O_CK, O_CKINT, O_RESUME, O_HIST,
+    O_QSEED, O_RNG, O_KEEP
+};
 
-static void bad(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
-static void bad(const char *fmt, ...)
-{
-    char msg[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    if (reparse_file) {
-        fprintf(stderr, "%s: %s: stored command line is invalid: %s\n", prog, reparse_file, msg);
-        exit(EV_EXIT_INPUT);
-    }
-    ev_usage_error(prog, "%s", msg);
-}
-
-static double num(const char *opt, const char *s)
-{
-    double v;
-    if (ev_parse_double(s, &v)) bad("%s needs a finite number, got '%s'", opt, s);
-    return v;
-}
-static double positive(const char *opt, const char *s)
-{
-    double v = num(opt, s);
-    if (!(v > 0)) bad("%s must be positive, got '%s'", opt, s);
-    return v;
-}
-static double nonneg(const char *opt, const char *s)
-{
-    double v = num(opt, s);
-    if (!(v >= 0)) bad("%s must not be negative, got '%s'", opt, s);
-    return v;
-}
-static long integer(const char *opt, const char *s, long lo, long hi)
-{
-    long v;
-    if (ev_parse_long(s, &v)) bad("%s needs an integer, got '%s'", opt, s);
-    if (v < lo || v > hi) bad("%s must lie in [%ld, %ld], got %ld", opt, lo, hi, v);
-    return v;
-}
+static const ev_cli_opt opts[] = {
+    {"preset", 1, O_PRESET},          {"nx", 1, O_NX},
+    {"ny", 1, O_NY},                  {"quench-rate", 1, O_QRATE},
+    {"melt-time", 1, O_MELT},         {"relax-time", 1, O_RELAX},
+    {"sigma", 1, O_SIGMA},            {"tau", 1, O_TAU},
+    {"kA", 1, O_KA},                  {"P0", 1, O_P0},
+    {"dt", 1, O_DT},                  {"t1-threshold", 1, O_T1TH},
+    {"t1-length", 1, O_T1LEN},        {"t1-tension", 1, O_T1TEN},
+    {"seed", 1, O_SEED},              {"target-d", 1, O_TARGET},
+    {"d-tolerance", 1, O_DTOL},       {"target-max-attempts", 1, O_TMAX},
+    {"max-quads", 1, O_MAXQ},         {"quench-quads-limit", 1, O_QQLIM},
+    {"min-side", 1, O_MINSIDE},       {"checkpoint", 1, O_CK},
+    {"checkpoint-interval", 1, O_CKINT}, {"resume", 1, O_RESUME},
+    {"history-interval", 1, O_HIST},  {"quench-seed", 1, O_QSEED},
+    {"rng", 1, O_RNG},                {"keep-closest", 0, O_KEEP},
+    {NULL, 0, 0}};
 
 static void apply_preset(config *c, const char *name)
 {
@@ -135,90 +122,61 @@ static void apply_preset(config *c, const char *name)
     else if (strcmp(name, "d0.493") == 0) c->par.quench_rate = INFINITY;
     else if (strcmp(name, "d0.437") == 0) c->par.quench_rate = 1.0 / 10.0;
     else if (strcmp(name, "d0.213") == 0) c->par.quench_rate = 1.0 / 500.0;
-    else bad("unknown preset '%s' (hex, d0.493, d0.437, d0.213)", name);
+    else ev_usage_error(prog, "unknown preset '%s' (hex, d0.493, d0.437, d0.213)", name);
 }
 
-/* Parse argv into c. resume_mode: only the options a resume accepts. */
-static void parse(int argc, char **argv, config *c, int resume_only)
+/* One option into c (ev_cli_handler). */
+static void on_option(void *ctx, int id, const char *a, const char *val)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        char optbuf[64];
-        const char *val = NULL;
-        const char *eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
-        if (eq && (size_t)(eq - a) < sizeof optbuf) {
-            memcpy(optbuf, a, (size_t)(eq - a));
-            optbuf[eq - a] = '\0';
-            val = eq + 1;
-            a = optbuf;
-        }
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(usage_text, stdout);
-            exit(0);
-        }
-        if (strcmp(a, "--version") == 0) {
-            printf("%s\n", PRODUCER);
-            exit(0);
-        }
-        if (strcmp(a, "--progress") == 0) { c->progress = 1; continue; }
-        if (strcmp(a, "--quiet") == 0) { c->quiet = 1; continue; }
-        static const char *const with_value[] = {
-            "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
-            "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
-            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--quench-quads-limit", "--min-side",
-            "--checkpoint", "--checkpoint-interval",
-            "--resume", "--history-interval", "--quench-seed", "--rng", NULL};
-        int known = 0;
-        for (int k = 0; with_value[k]; k++)
-            if (strcmp(a, with_value[k]) == 0) known = 1;
-        if (!known) bad("unknown option '%s'", argv[i]);
-        if (!val) {
-            if (i + 1 >= argc) bad("%s needs a value", a);
-            val = argv[++i];
-        }
-        if (resume_only && strcmp(a, "-o") && strcmp(a, "--checkpoint") && strcmp(a, "--resume"))
-            bad("%s cannot be combined with --resume (the checkpoint holds every parameter)", a);
-        if (!strcmp(a, "--preset")) c->preset = val;
-        else if (!strcmp(a, "--nx")) c->nx = (int)integer(a, val, 2, 4096);
-        else if (!strcmp(a, "--ny")) {
-            c->ny = (int)integer(a, val, 2, 4096);
-            if (c->ny % 2) bad("--ny must be even, got %d", c->ny);
-        } else if (!strcmp(a, "--quench-rate")) {
-            c->set_rate = 1;
-            c->par.quench_rate = !strcmp(val, "inf") ? INFINITY : positive(a, val);
-        } else if (!strcmp(a, "--melt-time")) c->par.melt_time = nonneg(a, val);
-        else if (!strcmp(a, "--relax-time")) c->par.relax_time = nonneg(a, val);
-        else if (!strcmp(a, "--sigma")) c->par.sigma0 = nonneg(a, val);
-        else if (!strcmp(a, "--tau")) c->par.tau = positive(a, val);
-        else if (!strcmp(a, "--kA")) c->par.kA = nonneg(a, val);
-        else if (!strcmp(a, "--P0")) c->par.P0 = num(a, val);
-        else if (!strcmp(a, "--dt")) c->par.dt = positive(a, val);
-        else if (!strcmp(a, "--t1-threshold")) c->par.t1_threshold = positive(a, val);
-        else if (!strcmp(a, "--t1-length")) c->par.t1_length = positive(a, val);
-        else if (!strcmp(a, "--t1-tension")) {
-            c->par.t1_tension = ev_integrate_t1_tension_parse(val);
-            if (c->par.t1_tension < 0) bad("--t1-tension must be zero, keep, redraw or negate, got '%s'", val);
-        } else if (!strcmp(a, "--seed")) c->par.seed = (unsigned long)integer(a, val, 0, 4294967295L);
-        else if (!strcmp(a, "--quench-seed")) {
-            c->has_quench_seed = 1;
-            c->quench_seed = (unsigned long)integer(a, val, 0, 4294967295L);
-        } else if (!strcmp(a, "-o")) c->out = val;
-        else if (!strcmp(a, "--target-d")) {
-            c->target_d = num(a, val);
-            if (!(c->target_d >= 0 && c->target_d <= 1)) bad("--target-d must lie in [0, 1], got '%s'", val);
-        } else if (!strcmp(a, "--d-tolerance")) c->d_tol = positive(a, val);
-        else if (!strcmp(a, "--target-max-attempts")) c->target_max = integer(a, val, 1, 10000);
-        else if (!strcmp(a, "--max-quads")) c->max_quads = integer(a, val, 0, 1000000000L);
-        else if (!strcmp(a, "--quench-quads-limit")) c->quench_quads_limit = integer(a, val, 0, 1000000000L);
-        else if (!strcmp(a, "--min-side")) c->min_side = positive(a, val);
-        else if (!strcmp(a, "--checkpoint")) c->checkpoint = val;
-        else if (!strcmp(a, "--checkpoint-interval")) c->ck_interval = positive(a, val);
-        else if (!strcmp(a, "--history-interval")) c->par.history_interval = positive(a, val);
-        else if (!strcmp(a, "--resume")) c->resume = val;
-        else if (!strcmp(a, "--rng")) {
-            c->par.rng = ev_ou_rng_parse(val);
-            if (c->par.rng < 0) bad("--rng must be xoshiro256ss-x8, xoshiro256ss or gsl-taus2, got '%s'", val);
-        }
+    config *c = ctx;
+    if (id != O_CK && id != O_RESUME && !c->not_with_resume) c->not_with_resume = a;
+    switch (id) {
+    case O_PRESET: c->preset = val; break;
+    case O_NX: c->nx = (int)ev_opt_long(prog, a, val, 2, 4096); break;
+    case O_NY:
+        c->ny = (int)ev_opt_long(prog, a, val, 2, 4096);
+        if (c->ny % 2) ev_usage_error(prog, "--ny must be even, got %d", c->ny);
+        break;
+    case O_QRATE:
+        c->set_rate = 1;
+        c->par.quench_rate = !strcmp(val, "inf") ? INFINITY : ev_opt_positive(prog, a, val);
+        break;
+    case O_MELT: c->par.melt_time = ev_opt_nonnegative(prog, a, val); break;
+    case O_RELAX: c->par.relax_time = ev_opt_nonnegative(prog, a, val); break;
+    case O_SIGMA: c->par.sigma0 = ev_opt_nonnegative(prog, a, val); break;
+    case O_TAU: c->par.tau = ev_opt_positive(prog, a, val); break;
+    case O_KA: c->par.kA = ev_opt_nonnegative(prog, a, val); break;
+    case O_P0: c->par.P0 = ev_opt_double(prog, a, val); break;
+    case O_DT: c->par.dt = ev_opt_positive(prog, a, val); break;
+    case O_T1TH: c->par.t1_threshold = ev_opt_positive(prog, a, val); break;
+    case O_T1LEN: c->par.t1_length = ev_opt_positive(prog, a, val); break;
+    case O_T1TEN:
+        c->par.t1_tension = ev_integrate_t1_tension_parse(val);
+        if (c->par.t1_tension < 0) ev_usage_error(prog, "--t1-tension must be zero, keep, redraw or negate, got '%s'", val);
+        break;
+    case O_SEED: c->par.seed = (unsigned long)ev_opt_long(prog, a, val, 0, 4294967295L); break;
+    case O_QSEED:
+        c->has_quench_seed = 1;
+        c->quench_seed = (unsigned long)ev_opt_long(prog, a, val, 0, 4294967295L);
+        break;
+    case O_TARGET:
+        c->target_d = ev_opt_double(prog, a, val);
+        if (!(c->target_d >= 0 && c->target_d <= 1)) ev_usage_error(prog, "--target-d must lie in [0, 1], got '%s'", val);
+        break;
+    case O_DTOL: c->d_tol = ev_opt_positive(prog, a, val); break;
+    case O_TMAX: c->target_max = ev_opt_long(prog, a, val, 1, 10000); break;
+    case O_MAXQ: c->max_quads = ev_opt_long(prog, a, val, 0, 1000000000L); break;
+    case O_QQLIM: c->quench_quads_limit = ev_opt_long(prog, a, val, 0, 1000000000L); break;
+    case O_MINSIDE: c->min_side = ev_opt_positive(prog, a, val); break;
+    case O_KEEP: c->keep_closest = 1; break;
+    case O_CK: c->checkpoint = val; break;
+    case O_CKINT: c->ck_interval = ev_opt_positive(prog, a, val); break;
+    case O_HIST: c->par.history_interval = ev_opt_positive(prog, a, val); break;
+    case O_RESUME: c->resume = val; break;
+    case O_RNG:
+        c->par.rng = ev_ou_rng_parse(val);
+        if (c->par.rng < 0) ev_usage_error(prog, "--rng must be xoshiro256ss-x8, xoshiro256ss or gsl-taus2, got '%s'", val);
+        break;
     }
 }
 
@@ -236,27 +194,75 @@ static void config_default(config *c)
     c->ck_interval = 50.0;
 }
 
-/* Full parse of a run's command line: preset first, explicit options on top. */
-static void parse_run(int argc, char **argv, config *c)
+/* Parse a command line into c (defaults first) with cli; no operands. */
+static void parse(ev_cli *cli, int argc, char **argv, config *c)
 {
     config_default(c);
-    parse(argc, argv, c, 0);
+    int first = ev_cli_parse(cli, argc, argv, opts, on_option, c);
+    if (first < argc) ev_usage_error(prog, "unexpected argument '%s' (the generator reads no file)", argv[first]);
+    c->out = cli->output;
+    c->progress = cli->progress;
+    c->quiet = cli->quiet;
+}
+
+/* A run's parsed command line completed: the preset under the explicit
+ * options, and the combinations that make no run refused. */
+static void finish_run(config *c)
+{
     if (strcmp(c->preset, "none")) {
         double rate = c->par.quench_rate;
         apply_preset(c, c->preset);
         if (c->set_rate) c->par.quench_rate = rate;
     }
-    if (c->resume) bad("--resume takes only -o, --checkpoint, --progress, --quiet besides it");
-    if (!c->out) bad("no output given (-o FILE, or -o - for standard output)");
-    if (ev_integrate_params_check(&c->par)) bad("%s", ev_error_message());
-    if (!isnan(c->target_d) && !strcmp(c->preset, "hex")) bad("--target-d needs a disordered protocol, not --preset hex");
-    if (isnan(c->target_d) && c->max_quads >= 0) bad("--max-quads needs --target-d");
+    if (c->resume) ev_usage_error(prog, "--resume takes only -o, --checkpoint, --progress, --quiet besides it");
+    if (!c->out) ev_usage_error(prog, "no output given (-o FILE, or -o - for standard output)");
+    if (ev_integrate_params_check(&c->par)) ev_usage_error(prog, "%s", ev_error_message());
+    if (!isnan(c->target_d) && !strcmp(c->preset, "hex")) ev_usage_error(prog, "--target-d needs a disordered protocol, not --preset hex");
+    if (isnan(c->target_d) && c->max_quads >= 0) ev_usage_error(prog, "--max-quads needs --target-d");
     if (c->quench_quads_limit >= 0 && c->quench_quads_limit < c->max_quads)
-        bad("--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->quench_quads_limit, c->max_quads);
-    if (c->quench_quads_limit >= 0 && c->max_quads < 0) bad("--quench-quads-limit needs --max-quads");
-    if (isnan(c->target_d) && c->min_side > 0) bad("--min-side needs --target-d");
-    if (!isnan(c->target_d) && c->checkpoint) bad("--target-d cannot be combined with --checkpoint");
-    if (!strcmp(c->preset, "hex") && c->checkpoint) bad("--preset hex has nothing to checkpoint");
+        ev_usage_error(prog, "--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->quench_quads_limit, c->max_quads);
+    if (c->quench_quads_limit >= 0 && c->max_quads < 0) ev_usage_error(prog, "--quench-quads-limit needs --max-quads");
+    if (isnan(c->target_d) && c->min_side > 0) ev_usage_error(prog, "--min-side needs --target-d");
+    if (isnan(c->target_d) && c->keep_closest) ev_usage_error(prog, "--keep-closest needs --target-d");
+    if (!isnan(c->target_d) && c->checkpoint) ev_usage_error(prog, "--target-d cannot be combined with --checkpoint");
+    if (!strcmp(c->preset, "hex") && c->checkpoint) ev_usage_error(prog, "--preset hex has nothing to checkpoint");
+}
+
+/* The effective command: every option that decides the output file, the
+ * defaults and the preset's values included, so that it reproduces it. */
+static void effective_command(const config *c, ev_cmd *e)
+{
+    const ev_integrate_params *p = &c->par;
+    ev_cmd_word(e, prog);
+    if (strcmp(c->preset, "none")) ev_cmd_str(e, "--preset", c->preset);
+    ev_cmd_long(e, "--nx", c->nx);
+    ev_cmd_long(e, "--ny", c->ny);
+    ev_cmd_double(e, "--melt-time", p->melt_time);
+    /* a --target-d search starts from the given rate, else from its own guess */
+    if (isnan(c->target_d) || c->set_rate) ev_cmd_double(e, "--quench-rate", p->quench_rate);
+    ev_cmd_double(e, "--relax-time", p->relax_time);
+    if (c->has_quench_seed) ev_cmd_long(e, "--quench-seed", (long)c->quench_seed);
+    ev_cmd_double(e, "--kA", p->kA);
+    ev_cmd_double(e, "--P0", p->P0);
+    ev_cmd_double(e, "--sigma", p->sigma0);
+    ev_cmd_double(e, "--tau", p->tau);
+    ev_cmd_double(e, "--dt", p->dt);
+    ev_cmd_double(e, "--t1-threshold", p->t1_threshold);
+    ev_cmd_double(e, "--t1-length", p->t1_length);
+    ev_cmd_str(e, "--t1-tension", ev_integrate_t1_tension_name(p->t1_tension));
+    ev_cmd_long(e, "--seed", (long)p->seed);
+    ev_cmd_str(e, "--rng", ev_ou_rng_kind_name(p->rng));
+    ev_cmd_double(e, "--history-interval", p->history_interval);
+    if (!isnan(c->target_d)) {
+        ev_cmd_double(e, "--target-d", c->target_d);
+        ev_cmd_double(e, "--d-tolerance", c->d_tol);
+        ev_cmd_long(e, "--target-max-attempts", c->target_max);
+        if (c->max_quads >= 0) ev_cmd_long(e, "--max-quads", c->max_quads);
+        if (c->quench_quads_limit >= 0) ev_cmd_long(e, "--quench-quads-limit", c->quench_quads_limit);
+        if (c->min_side > 0) ev_cmd_double(e, "--min-side", c->min_side);
+        if (c->keep_closest) ev_cmd_word(e, "--keep-closest");
+    }
+    ev_cmd_str(e, "-o", c->out);
 }
 
 /* ---- signals ---- */
@@ -335,10 +341,13 @@ static int write_params(hid_t f, const config *c)
     return st;
 }
 
-/* Write the result; g may be NULL for the bare lattice t. */
-static int write_result(const config *c, int argc, char **argv, const ev_tissue *t, const ev_integrate *g,
-                        const target_log *tl)
+/* Write the result; command is the effective command, argc/argv the command
+ * line as given; g may be NULL for the bare lattice t. */
+static int write_result(const config *c, const ev_cmd *command, int argc, char **argv, const ev_tissue *t,
+                        const ev_integrate *g, const target_log *tl)
 {
+    char producer[256];
+    ev_cli_producer(prog, producer, sizeof producer);
     int st;
     ev_tissue *w = ev_tissue_copy(t);
     if (!w) return EV_ENOMEM;
@@ -353,7 +362,8 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
         return st;
     }
     hid_t f = out->file;
-    st = ev_tissue_write_file(f, w, PRODUCER, argc, argv);
+    st = ev_tissue_write_file(f, w, producer, command->argc, command->argv);
+    if (!st) st = ev_h5_write_command(f, "command_line", argc, argv);
     if (!st) st = write_params(f, c);
     if (!st) st = ev_h5_attr_write_double(f, "d", ev_tissue_disorder(w));
     if (!st) st = ev_h5_attr_write_int(f, "n_cells", w->nc);
@@ -389,10 +399,12 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
 
 static int write_checkpoint(const char *path, const ev_integrate *g, int argc, char **argv)
 {
+    char producer[256];
+    ev_cli_producer(prog, producer, sizeof producer);
     ev_h5out *out = NULL;
     int st = ev_h5out_open(path, &out);
     if (st) return st;
-    st = ev_h5_write_provenance(out->file, CK_SCHEMA, 1, PRODUCER, argc, argv);
+    st = ev_h5_write_provenance(out->file, CK_SCHEMA, 1, producer, argc, argv);
     /* the run's own command line, NUL-separated, for the resumed output */
     size_t n = 0;
     for (int i = 0; i < argc; i++) n += strlen(argv[i]) + 1;
@@ -659,30 +671,34 @@ int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     ev_h5_init();
+    /* static: reachable (not a leak) when an option error or --help exits early */
+    static ev_cli cli = {.prog = "epivae-generate", .usage = usage};
     config c;
-    int run_argc = argc;
-    char **run_argv = argv;
+    char **run_argv = NULL; /* a resume: the checkpoint's command line */
     char *argbuf = NULL;
     ev_integrate *g = NULL;
     ev_tissue *lattice = NULL;
+    ev_cmd eff;
+    ev_cmd_init(&eff);
     int code = EV_EXIT_OK;
 
-    /* A resume: the checkpoint's command line defines the run. */
-    config rc;
-    config_default(&rc);
-    int is_resume = 0;
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--resume") || !strncmp(argv[i], "--resume=", 9)) is_resume = 1;
-    if (is_resume) {
-        parse(argc, argv, &rc, 1);
-        if (!rc.resume) bad("--resume needs a value");
+    parse(&cli, argc, argv, &c);
+    if (c.resume) {
+        /* A resume: the checkpoint's command line defines the run. */
+        if (c.not_with_resume)
+            ev_usage_error(prog, "%s cannot be combined with --resume (the checkpoint holds every parameter)",
+                           c.not_with_resume);
+        const config rc = c;
+        int run_argc = 0;
         if (read_checkpoint(rc.resume, &g, &run_argc, &run_argv, &argbuf)) {
             ev_report_error(prog);
             return EV_EXIT_INPUT;
         }
-        reparse_file = rc.resume;
-        parse_run(run_argc, run_argv, &c);
-        reparse_file = NULL;
+        ev_cli_free(&cli);
+        ev_usage_error_stored(rc.resume);
+        parse(&cli, run_argc, run_argv, &c);
+        finish_run(&c);
+        ev_usage_error_stored(NULL);
         if (rc.out) c.out = rc.out;
         if (rc.checkpoint) c.checkpoint = rc.checkpoint;
         c.progress = rc.progress;
@@ -693,13 +709,16 @@ int main(int argc, char **argv)
             goto done;
         }
     } else {
-        parse_run(argc, argv, &c);
+        finish_run(&c);
     }
-    if (check_output_dir(c.out)) {
-        ev_report_error(prog);
-        code = EV_EXIT_INPUT;
-        goto done;
-    }
+    cli.output = c.out;
+    ev_cli_check_output(&cli);
+    effective_command(&c, &eff);
+    if (ev_cmd_check(&eff)) goto fail;
+    /* the command line as given: checkpoints store it, files keep it as command_line */
+    const int run_argc = cli.argc;
+    char **const cmd_argv = cli.argv;
+    if (check_output_dir(c.out)) goto fail;
     install_signals();
     double w0 = ev_wall_time();
     ev_progress pr;
@@ -707,7 +726,7 @@ int main(int argc, char **argv)
 
     if (!strcmp(c.preset, "hex")) {
         if (!(lattice = ev_tissue_hex_lattice(c.nx, c.ny))) goto fail;
-        if (write_result(&c, run_argc, run_argv, lattice, NULL, NULL)) goto fail;
+        if (write_result(&c, &eff, run_argc, cmd_argv, lattice, NULL, NULL)) goto fail;
         summary(&c, lattice, NULL, ev_wall_time() - w0);
         goto done;
     }
@@ -718,50 +737,56 @@ int main(int argc, char **argv)
     if (!isnan(c.target_d)) {
         static target_log tl;
         ev_integrate *best = NULL;
-        int st = run_target(&c, g, &pr, run_argc, run_argv, &best, &tl);
+        int st = run_target(&c, g, &pr, run_argc, cmd_argv, &best, &tl);
         ev_progress_end(&pr);
         if (st == EV_EINTR) {
             code = exit_for_signal();
             goto done;
         }
         if (st) goto fail;
-        /* the root attributes describe the sample written */
-        config cw = c;
-        cw.par.quench_rate = best->par.quench_rate;
-        cw.has_quench_seed = tl.seed[tl.best] >= 0;
-        cw.quench_seed = (unsigned long)(tl.seed[tl.best] >= 0 ? tl.seed[tl.best] : 0);
-        if (write_result(&cw, run_argc, run_argv, best->t, best, &tl)) {
-            ev_integrate_free(best);
-            goto fail;
-        }
-        summary(&c, best->t, best, ev_wall_time() - w0);
         if (!tl.reached) {
             char quads[64] = "", side[64] = "";
             if (c.max_quads >= 0)
                 snprintf(quads, sizeof quads, " with at most %ld quadrilaterals", c.max_quads);
             if (c.min_side > 0) snprintf(side, sizeof side, "%s sides >= %g", quads[0] ? " and" : " with", c.min_side);
-            fprintf(stderr, "%s: target d = %.4f%s%s not reached within %ld attempts; wrote the closest sample (d = %.4f, %d quadrilaterals, shortest side %.4g)\n",
-                    prog, c.target_d, quads, side, c.target_max, ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4),
-                    ev_tissue_min_side(best->t));
-            code = 3;
+            fprintf(stderr, "%s: %starget d = %.4f%s%s not reached within %ld attempts; %s (d = %.4f, %d quadrilaterals, shortest side %.4g)%s\n",
+                    prog, c.keep_closest ? "warning: " : "", c.target_d, quads, side, c.target_max,
+                    c.keep_closest ? "wrote the closest sample" : "no output written; the closest sample had",
+                    ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4), ev_tissue_min_side(best->t),
+                    c.keep_closest ? " (target_reached = 0)" : "; --keep-closest writes it");
+            if (!c.keep_closest) {
+                ev_integrate_free(best);
+                code = EV_EXIT_TARGET;
+                goto done;
+            }
         }
+        /* the root attributes describe the sample written */
+        config cw = c;
+        cw.par.quench_rate = best->par.quench_rate;
+        cw.has_quench_seed = tl.seed[tl.best] >= 0;
+        cw.quench_seed = (unsigned long)(tl.seed[tl.best] >= 0 ? tl.seed[tl.best] : 0);
+        if (write_result(&cw, &eff, run_argc, cmd_argv, best->t, best, &tl)) {
+            ev_integrate_free(best);
+            goto fail;
+        }
+        summary(&c, best->t, best, ev_wall_time() - w0);
         ev_integrate_free(best);
         goto done;
     }
     /* plain protocol: melt, (reseed), quench, relax */
     int st = EV_OK;
     if (c.has_quench_seed && g->step <= g->quench_start) {
-        st = run(g, &c, &pr, run_argc, run_argv, g->quench_start, "");
+        st = run(g, &c, &pr, run_argc, cmd_argv, g->quench_start, "");
         if (!st) ev_ou_seed(g->ou, c.quench_seed);
     }
-    if (!st) st = run(g, &c, &pr, run_argc, run_argv, -1, "");
+    if (!st) st = run(g, &c, &pr, run_argc, cmd_argv, -1, "");
     ev_progress_end(&pr);
     if (st == EV_EINTR) {
         code = exit_for_signal();
         goto done;
     }
     if (st || ev_integrate_finish(g)) goto fail;
-    if (write_result(&c, run_argc, run_argv, g->t, g, NULL)) goto fail;
+    if (write_result(&c, &eff, run_argc, cmd_argv, g->t, g, NULL)) goto fail;
     summary(&c, g->t, g, ev_wall_time() - w0);
     goto done;
 fail:
@@ -770,7 +795,9 @@ fail:
 done:
     ev_integrate_free(g);
     ev_tissue_free(lattice);
-    if (run_argv != argv) free(run_argv);
+    ev_cmd_free(&eff);
+    ev_cli_free(&cli);
+    free(run_argv);
     free(argbuf);
     return code;
 }

@@ -4,7 +4,6 @@
  * docs/FORMAT-sweep.md. */
 #include "epivae.h"
 
-#include <getopt.h>
 #include <gsl/gsl_errno.h>
 #include <math.h>
 #include <signal.h>
@@ -71,17 +70,12 @@ static void usage(FILE *f)
             "  --dt-stiffness C        FIRE: cap dt-max at C/sqrt(lambda_max), lambda_max estimated at the start\n"
             "                          of every relaxation (default 1.25; 0 = off)\n"
             "Other:\n"
-            "  -o, --output FILE|-     output sweep file (required)\n"
+            "  -o, --output FILE|-     output sweep file (required; - = stdout, refused when it is a terminal)\n"
             "  --progress | --quiet    force / silence progress on stderr (warnings are always printed)\n"
-            "  --help, --version\n",
+            "  -h, --help, --version\n"
+            "Long options take --opt=value or --opt value and any unique prefix; -- ends the options.\n",
             prog);
 }
-
-enum {
-    O_MODEL = 256, O_ASYM, O_GENERAL, O_S0, O_GAMMA, O_KV, O_KA, O_KH, O_H0, O_KP, O_L0, O_XI, O_XISW, O_P0SW,
-    O_GSW, O_FREE, O_REFINE, O_THRESH, O_PERTURB, O_SEED, O_MIN, O_FTOL, O_MAXS, O_DT, O_DTMAX, O_PROGRESS,
-    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED, O_CUSPS, O_CRIT
-};
 
 typedef struct report_ctx {
     ev_progress prog;
@@ -142,224 +136,250 @@ static int write_group_tissue(hid_t file, const char *name, const ev_tissue *t)
     return st;
 }
 
-int main(int argc, char **argv)
+enum {
+    O_MODEL = 256, O_ASYM, O_GENERAL, O_S0, O_GAMMA, O_KV, O_KA, O_KH, O_H0, O_KP, O_L0, O_XI, O_XISW, O_P0SW,
+    O_GSW, O_FREE, O_REFINE, O_THRESH, O_PERTURB, O_SEED, O_MIN, O_FTOL, O_MAXS, O_DT, O_DTMAX, O_PONCE, O_DTS,
+    O_PRED, O_CUSPS, O_CRIT
+};
+
+static const ev_cli_opt opts[] = {
+    {"model", 1, O_MODEL},         {"asymmetric", 0, O_ASYM},      {"general-geometry", 0, O_GENERAL},
+    {"S0", 1, O_S0},               {"gamma", 1, O_GAMMA},          {"kV", 1, O_KV},
+    {"kA", 1, O_KA},               {"kh", 1, O_KH},                {"h0", 1, O_H0},
+    {"kP", 1, O_KP},               {"L0", 1, O_L0},                {"xi", 1, O_XI},
+    {"xi-sweep", 1, O_XISW},       {"p0-sweep", 1, O_P0SW},        {"gamma-sweep", 1, O_GSW},
+    {"free-box", 0, O_FREE},       {"refine", 1, O_REFINE},        {"threshold", 1, O_THRESH},
+    {"perturb", 1, O_PERTURB},     {"seed", 1, O_SEED},            {"minimizer", 1, O_MIN},
+    {"ftol", 1, O_FTOL},           {"max-steps", 1, O_MAXS},       {"dt", 1, O_DT},
+    {"dt-max", 1, O_DTMAX},        {"perturb-once", 0, O_PONCE},   {"dt-stiffness", 1, O_DTS},
+    {"predictor", 1, O_PRED},      {"cusps", 1, O_CUSPS},          {"critical-budget", 1, O_CRIT},
+    {NULL, 0, 0}};
+
+/* The options as given (NAN / -1: not given). */
+typedef struct args {
+    const char *input, *sweep_opt;
+    int model, asym, general, free_box, perturb_once, predictor, cusps;
+    double S0, gamma, kV, kA, kh, h0, kP, L0, dt_stiff;
+    double xi, refine, threshold, perturb, ftol, dt, dt_max;
+    int have_kV, have_kA, have_kh, have_h0, have_kP, have_L0;
+    long seed, max_steps, nsweep, critical_budget;
+    double a, b; /* sweep from a to b in nsweep values */
+    int control, nsweeps, method; /* method -1: auto */
+    int method_auto;              /* --minimizer auto (or none) was given */
+} args;
+
+static void on_option(void *ctx, int c, const char *opt, const char *arg)
 {
-    static const struct option opts[] = {
-        {"model", required_argument, 0, O_MODEL},     {"asymmetric", no_argument, 0, O_ASYM},
-        {"general-geometry", no_argument, 0, O_GENERAL}, {"S0", required_argument, 0, O_S0},
-        {"gamma", required_argument, 0, O_GAMMA},     {"kV", required_argument, 0, O_KV},
-        {"kA", required_argument, 0, O_KA},           {"kh", required_argument, 0, O_KH},
-        {"h0", required_argument, 0, O_H0},           {"kP", required_argument, 0, O_KP},
-        {"L0", required_argument, 0, O_L0},           {"xi", required_argument, 0, O_XI},
-        {"xi-sweep", required_argument, 0, O_XISW},   {"p0-sweep", required_argument, 0, O_P0SW},
-        {"gamma-sweep", required_argument, 0, O_GSW}, {"free-box", no_argument, 0, O_FREE},
-        {"refine", required_argument, 0, O_REFINE},   {"threshold", required_argument, 0, O_THRESH},
-        {"perturb", required_argument, 0, O_PERTURB}, {"seed", required_argument, 0, O_SEED},
-        {"minimizer", required_argument, 0, O_MIN},   {"ftol", required_argument, 0, O_FTOL},
-        {"max-steps", required_argument, 0, O_MAXS},  {"dt", required_argument, 0, O_DT},
-        {"dt-max", required_argument, 0, O_DTMAX},    {"output", required_argument, 0, 'o'},
-        {"progress", no_argument, 0, O_PROGRESS},     {"quiet", no_argument, 0, O_QUIET},
-        {"perturb-once", no_argument, 0, O_PONCE},    {"dt-stiffness", required_argument, 0, O_DTS},
-        {"predictor", required_argument, 0, O_PRED},  {"cusps", required_argument, 0, O_CUSPS},
-        {"critical-budget", required_argument, 0, O_CRIT},
-        {"help", no_argument, 0, O_HELP},             {"version", no_argument, 0, O_VERSION},
-        {0, 0, 0, 0}};
-    int perturb_once = 0, predictor = EV_PREDICT_NONE, cusps = 1;
-    int model = EV_MODEL_VAE, asym = 0, general = 0, free_box = 0, progress = 0, quiet = 0;
-    double S0 = NAN, gamma = 0.0, kV = 100.0, kA = 100.0, kh = 0.0, h0 = 1.0, kP = 0.0, L0 = NAN;
-    double dt_stiff = NAN;
-    double xi = NAN, refine = 0.0, threshold = 1e-6, perturb = 0.0, ftol = NAN, dt = NAN, dt_max = NAN;
-    int have_kV = 0, have_kA = 0, have_kh = 0, have_h0 = 0, have_kP = 0, have_L0 = 0;
-    long seed = 1, max_steps = -1, nsweep = 0, critical_budget = -1;
-    double a = NAN, b = NAN;
-    int control = -1, nsweeps = 0, method = -1; /* -1: auto */
-    const char *output = NULL, *sweep_opt = NULL;
-    /* getopt permutes argv: keep the command line as given for provenance */
-    /* static: reachable (not a leak) when an option error or --help exits early */
-    static char **cmd;
-    cmd = malloc(((size_t)argc + 1) * sizeof *cmd);
-    if (!cmd) {
-        fprintf(stderr, "%s: out of memory\n", prog);
-        return EV_EXIT_INPUT;
+    args *g = ctx;
+    switch (c) {
+    case O_MODEL:
+        if (strcmp(arg, "vae") == 0) g->model = EV_MODEL_VAE;
+        else if (strcmp(arg, "projected") == 0) g->model = EV_MODEL_PROJECTED;
+        else ev_usage_error(prog, "--model must be vae or projected, got '%s'", arg);
+        break;
+    case O_ASYM: g->asym = 1; break;
+    case O_GENERAL: g->general = 1; break;
+    case O_S0: g->S0 = ev_opt_double(prog, opt, arg); break;
+    case O_GAMMA: g->gamma = ev_opt_double(prog, opt, arg); break;
+    case O_KV: g->kV = ev_opt_nonnegative(prog, opt, arg); g->have_kV = 1; break;
+    case O_KA: g->kA = ev_opt_nonnegative(prog, opt, arg); g->have_kA = 1; break;
+    case O_KH: g->kh = ev_opt_nonnegative(prog, opt, arg); g->have_kh = 1; break;
+    case O_H0: g->h0 = ev_opt_positive(prog, opt, arg); g->have_h0 = 1; break;
+    case O_KP: g->kP = ev_opt_nonnegative(prog, opt, arg); g->have_kP = 1; break;
+    case O_L0: g->L0 = ev_opt_positive(prog, opt, arg); g->have_L0 = 1; break;
+    case O_XI: g->xi = ev_opt_positive(prog, opt, arg); break;
+    case O_XISW: case O_P0SW: case O_GSW:
+        if (ev_parse_range(arg, &g->a, &g->b, &g->nsweep))
+            ev_usage_error(prog, "%s needs A:B:N with finite A, B and an integer N >= 1, got '%s'", opt, arg);
+        if (g->nsweep > 100000000L) ev_usage_error(prog, "%s: N = %ld steps is too many", opt, g->nsweep);
+        g->control = c == O_XISW ? EV_CONTROL_XI : c == O_P0SW ? EV_CONTROL_P0 : EV_CONTROL_GAMMA;
+        g->sweep_opt = c == O_XISW ? "--xi-sweep" : c == O_P0SW ? "--p0-sweep" : "--gamma-sweep";
+        g->nsweeps++;
+        if (c == O_XISW && !(g->a > 0 && g->b > 0)) ev_usage_error(prog, "--xi-sweep: xi must be positive, got '%s'", arg);
+        break;
+    case O_FREE: g->free_box = 1; break;
+    case O_REFINE: g->refine = ev_opt_positive(prog, opt, arg); break;
+    case O_THRESH: g->threshold = ev_opt_positive(prog, opt, arg); break;
+    case O_PERTURB: g->perturb = ev_opt_nonnegative(prog, opt, arg); break;
+    case O_DTS: g->dt_stiff = ev_opt_nonnegative(prog, opt, arg); break;
+    case O_PONCE: g->perturb_once = 1; break;
+    case O_CUSPS:
+        if (strcmp(arg, "resolve") == 0) g->cusps = 1;
+        else if (strcmp(arg, "off") == 0) g->cusps = 0;
+        else ev_usage_error(prog, "--cusps must be resolve or off, got '%s'", arg);
+        break;
+    case O_PRED:
+        if (strcmp(arg, "secant") == 0) g->predictor = EV_PREDICT_SECANT;
+        else if (strcmp(arg, "none") == 0) g->predictor = EV_PREDICT_NONE;
+        else ev_usage_error(prog, "--predictor must be secant or none, got '%s'", arg);
+        break;
+    case O_SEED: g->seed = ev_opt_long(prog, opt, arg, 0, 4294967295L); break;
+    case O_MIN:
+        g->method = strcmp(arg, "auto") == 0 ? -1 : ev_minimize_method_from_name(arg);
+        if (g->method < 0 && strcmp(arg, "auto") != 0)
+            ev_usage_error(prog, "--minimizer must be auto, fire, cg, bfgs, euler, lbfgs or newton, got '%s'", arg);
+        break;
+    case O_CRIT: g->critical_budget = ev_opt_long(prog, opt, arg, 0, 1000000000000L); break;
+    case O_FTOL: g->ftol = ev_opt_positive(prog, opt, arg); break;
+    case O_MAXS: g->max_steps = ev_opt_long(prog, opt, arg, 1, 1000000000000L); break;
+    case O_DT: g->dt = ev_opt_positive(prog, opt, arg); break;
+    case O_DTMAX: g->dt_max = ev_opt_positive(prog, opt, arg); break;
     }
-    memcpy(cmd, argv, ((size_t)argc + 1) * sizeof *cmd);
-    opterr = 0;
-    int c;
-    while ((c = getopt_long(argc, argv, ":o:", opts, NULL)) != -1) {
-        switch (c) {
-        case O_MODEL:
-            if (strcmp(optarg, "vae") == 0) model = EV_MODEL_VAE;
-            else if (strcmp(optarg, "projected") == 0) model = EV_MODEL_PROJECTED;
-            else ev_usage_error(prog, "--model must be vae or projected, got '%s'", optarg);
-            break;
-        case O_ASYM: asym = 1; break;
-        case O_GENERAL: general = 1; break;
-        case O_S0: S0 = ev_opt_double(prog, "--S0", optarg); break;
-        case O_GAMMA: gamma = ev_opt_double(prog, "--gamma", optarg); break;
-        case O_KV: kV = ev_opt_nonnegative(prog, "--kV", optarg); have_kV = 1; break;
-        case O_KA: kA = ev_opt_nonnegative(prog, "--kA", optarg); have_kA = 1; break;
-        case O_KH: kh = ev_opt_nonnegative(prog, "--kh", optarg); have_kh = 1; break;
-        case O_H0: h0 = ev_opt_positive(prog, "--h0", optarg); have_h0 = 1; break;
-        case O_KP: kP = ev_opt_nonnegative(prog, "--kP", optarg); have_kP = 1; break;
-        case O_L0: L0 = ev_opt_positive(prog, "--L0", optarg); have_L0 = 1; break;
-        case O_XI: xi = ev_opt_positive(prog, "--xi", optarg); break;
-        case O_XISW: case O_P0SW: case O_GSW: {
-            const char *name = c == O_XISW ? "--xi-sweep" : c == O_P0SW ? "--p0-sweep" : "--gamma-sweep";
-            if (ev_parse_range(optarg, &a, &b, &nsweep))
-                ev_usage_error(prog, "%s needs A:B:N with finite A, B and an integer N >= 1, got '%s'", name, optarg);
-            if (nsweep > 100000000L) ev_usage_error(prog, "%s: N = %ld steps is too many", name, nsweep);
-            control = c == O_XISW ? EV_CONTROL_XI : c == O_P0SW ? EV_CONTROL_P0 : EV_CONTROL_GAMMA;
-            sweep_opt = name;
-            nsweeps++;
-            if (c == O_XISW && !(a > 0 && b > 0)) ev_usage_error(prog, "--xi-sweep: xi must be positive, got '%s'", optarg);
-            break;
-        }
-        case O_FREE: free_box = 1; break;
-        case O_REFINE: refine = ev_opt_positive(prog, "--refine", optarg); break;
-        case O_THRESH: threshold = ev_opt_positive(prog, "--threshold", optarg); break;
-        case O_PERTURB: perturb = ev_opt_nonnegative(prog, "--perturb", optarg); break;
-        case O_DTS: dt_stiff = ev_opt_nonnegative(prog, "--dt-stiffness", optarg); break;
-        case O_PONCE: perturb_once = 1; break;
-        case O_CUSPS:
-            if (strcmp(optarg, "resolve") == 0) cusps = 1;
-            else if (strcmp(optarg, "off") == 0) cusps = 0;
-            else ev_usage_error(prog, "--cusps must be resolve or off, got '%s'", optarg);
-            break;
-        case O_PRED:
-            if (strcmp(optarg, "secant") == 0) predictor = EV_PREDICT_SECANT;
-            else if (strcmp(optarg, "none") == 0) predictor = EV_PREDICT_NONE;
-            else ev_usage_error(prog, "--predictor must be secant or none, got '%s'", optarg);
-            break;
-        case O_SEED: seed = ev_opt_long(prog, "--seed", optarg, 0, 4294967295L); break;
-        case O_MIN:
-            method = strcmp(optarg, "auto") == 0 ? -1 : ev_minimize_method_from_name(optarg);
-            if (method < 0 && strcmp(optarg, "auto") != 0)
-                ev_usage_error(prog, "--minimizer must be auto, fire, cg, bfgs, euler, lbfgs or newton, got '%s'", optarg);
-            break;
-        case O_CRIT: critical_budget = ev_opt_long(prog, "--critical-budget", optarg, 0, 1000000000000L); break;
-        case O_FTOL: ftol = ev_opt_positive(prog, "--ftol", optarg); break;
-        case O_MAXS: max_steps = ev_opt_long(prog, "--max-steps", optarg, 1, 1000000000000L); break;
-        case O_DT: dt = ev_opt_positive(prog, "--dt", optarg); break;
-        case O_DTMAX: dt_max = ev_opt_positive(prog, "--dt-max", optarg); break;
-        case 'o': output = optarg; break;
-        case O_PROGRESS: progress = 1; break;
-        case O_QUIET: quiet = 1; break;
-        case O_HELP: usage(stdout); return EV_EXIT_OK;
-        case O_VERSION: printf("%s %s\n", prog, EV_VERSION); return EV_EXIT_OK;
-        case ':': ev_usage_error(prog, "option '%s' needs a value", argv[optind - 1]);
-        default: ev_usage_error(prog, "unknown option '%s'", argv[optind - 1]);
-        }
-    }
-    if (optind >= argc) ev_usage_error(prog, "no INPUT tissue given (a file, or - for stdin)");
-    if (optind + 1 < argc) ev_usage_error(prog, "one INPUT only, got also '%s'", argv[optind + 1]);
-    const char *input = argv[optind];
-    if (!output) ev_usage_error(prog, "no output given (-o FILE, or -o - for stdout)");
-    /* control */
-    if (nsweeps > 1) ev_usage_error(prog, "give one sweep only (--xi-sweep, --p0-sweep or --gamma-sweep)");
-    if (nsweeps == 0) {
-        if (!isfinite(xi)) ev_usage_error(prog, "no control: give --xi X or one of --xi-sweep, --p0-sweep, --gamma-sweep");
-        control = EV_CONTROL_XI;
-        a = b = xi;
-        nsweep = 1;
-        sweep_opt = "--xi";
-    } else if (control == EV_CONTROL_XI && isfinite(xi)) {
+}
+
+static void args_default(args *g)
+{
+    *g = (args){.predictor = EV_PREDICT_NONE, .cusps = 1, .model = EV_MODEL_VAE, .S0 = NAN, .gamma = 0.0,
+                .kV = 100.0, .kA = 100.0, .kh = 0.0, .h0 = 1.0, .kP = 0.0, .L0 = NAN, .dt_stiff = NAN,
+                .xi = NAN, .refine = 0.0, .threshold = 1e-6, .perturb = 0.0, .ftol = NAN, .dt = NAN,
+                .dt_max = NAN, .seed = 1, .max_steps = -1, .critical_budget = -1, .a = NAN, .b = NAN,
+                .control = -1, .method = -1};
+}
+
+/* The combinations of options that make no run: usage errors. */
+static void check_args(args *g, const ev_cli *cli, int first, int argc, char **argv)
+{
+    if (first >= argc) ev_usage_error(prog, "no INPUT tissue given (a file, or - for stdin)");
+    if (first + 1 < argc) ev_usage_error(prog, "one INPUT only, got also '%s'", argv[first + 1]);
+    g->input = argv[first];
+    if (!cli->output) ev_usage_error(prog, "no output given (-o FILE, or -o - for stdout)");
+    ev_cli_check_output(cli);
+    if (g->nsweeps > 1) ev_usage_error(prog, "give one sweep only (--xi-sweep, --p0-sweep or --gamma-sweep)");
+    if (g->nsweeps == 0) {
+        if (!isfinite(g->xi))
+            ev_usage_error(prog, "no control: give --xi X or one of --xi-sweep, --p0-sweep, --gamma-sweep");
+        g->control = EV_CONTROL_XI;
+        g->a = g->b = g->xi;
+        g->nsweep = 1;
+        g->sweep_opt = "--xi";
+    } else if (g->control == EV_CONTROL_XI && isfinite(g->xi)) {
         ev_usage_error(prog, "--xi and --xi-sweep exclude each other");
-    } else if (control == EV_CONTROL_P0 && isfinite(xi)) {
+    } else if (g->control == EV_CONTROL_P0 && isfinite(g->xi)) {
         ev_usage_error(prog, "--xi has no meaning in a --p0-sweep");
-    } else if (control == EV_CONTROL_GAMMA && !isfinite(xi)) {
+    } else if (g->control == EV_CONTROL_GAMMA && !isfinite(g->xi)) {
         ev_usage_error(prog, "--gamma-sweep needs the fixed aspect ratio --xi X");
     }
-    const int proj = model == EV_MODEL_PROJECTED;
-    if (control == EV_CONTROL_P0 && !proj) ev_usage_error(prog, "--p0-sweep needs --model projected");
-    if (proj && (asym || general || free_box || have_kV || have_kh || have_h0 || have_kP || have_L0))
+    const int proj = g->model == EV_MODEL_PROJECTED;
+    if (g->control == EV_CONTROL_P0 && !proj) ev_usage_error(prog, "--p0-sweep needs --model projected");
+    if (proj && (g->asym || g->general || g->free_box || g->have_kV || g->have_kh || g->have_h0 || g->have_kP ||
+                 g->have_L0))
         ev_usage_error(prog, "--asymmetric, --general-geometry, --free-box, --kV, --kh, --h0, --kP, --L0 apply to "
                              "--model vae only");
-    if (!proj && have_kA) ev_usage_error(prog, "--kA applies to --model projected only");
-    if (!isfinite(S0) && !(proj && control == EV_CONTROL_P0))
+    if (!proj && g->have_kA) ev_usage_error(prog, "--kA applies to --model projected only");
+    if (!isfinite(g->S0) && !(proj && g->control == EV_CONTROL_P0))
         ev_usage_error(prog, "--S0 is required (only a projected --p0-sweep does without it)");
-    if (proj && control == EV_CONTROL_P0 && (isfinite(S0) || gamma != 0.0))
+    if (proj && g->control == EV_CONTROL_P0 && (isfinite(g->S0) || g->gamma != 0.0))
         ev_usage_error(prog, "a --p0-sweep takes p0 directly: --S0 and --gamma have no meaning there");
-    if (kP > 0 && !have_L0) ev_usage_error(prog, "--kP needs the preferred apical perimeter --L0");
-    if (!isfinite(ftol)) ftol = proj ? 1e-12 : 1e-10;
+    if (g->kP > 0 && !g->have_L0) ev_usage_error(prog, "--kP needs the preferred apical perimeter --L0");
+}
 
-    ev_relax_params rp;
-    memset(&rp, 0, sizeof rp);
-    rp.model = model;
-    rp.vae.S0 = S0;
-    rp.vae.gamma = gamma;
-    rp.vae.kV = kV;
-    rp.vae.kh = kh;
-    rp.vae.h0 = h0;
-    rp.vae.kP = kP;
-    rp.vae.L0 = kP > 0 ? L0 : 0.0;
-    rp.vae.asymmetric = asym;
-    rp.vae.general = general;
-    rp.kA = kA;
-    rp.free_box = free_box;
-    rp.xi = control == EV_CONTROL_XI ? a : xi;
-    const int auto_method = method < 0;
-    if (auto_method) method = ev_relax_newton_unsupported(&rp) ? EV_MIN_FIRE : EV_MIN_NEWTON;
-    if (max_steps < 0) max_steps = method == EV_MIN_NEWTON ? 2000 : 1000000; /* a Newton step costs ~100 gradients */
-    if (critical_budget > 0 && method != EV_MIN_NEWTON) ev_usage_error(prog, "--critical-budget needs the newton minimizer");
-    if (critical_budget < 0) critical_budget = method == EV_MIN_NEWTON ? EV_RELAX_CRITICAL_BUDGET : 0;
-    rp.method = method;
-    rp.critical_budget = critical_budget;
-    ev_minimize_defaults(method, &rp.mopts);
-    if (isfinite(dt)) rp.mopts.dt = dt;
-    if (isfinite(dt_max)) rp.mopts.dt_max = dt_max;
-    if (isfinite(dt_stiff)) rp.mopts.dt_stiffness = dt_stiff;
-    if (rp.mopts.dt_max < rp.mopts.dt) rp.mopts.dt_max = rp.mopts.dt;
-    rp.ftol = ftol;
-    rp.max_steps = max_steps;
-    rp.threshold = threshold;
-    rp.perturb = perturb;
-    rp.seed = (unsigned long)seed;
-    rp.perturb_once = perturb_once;
-    rp.predictor = predictor;
-    rp.cusps = cusps;
-    const char *no_newton = method == EV_MIN_NEWTON ? ev_relax_newton_unsupported(&rp) : NULL;
+/* The options mapped to the relaxer's parameters, the defaults that depend
+ * on the model and the method filled in (g->method, max_steps, ftol,
+ * critical_budget are resolved in place). */
+static void map_params(args *g, ev_relax_params *rp)
+{
+    const int proj = g->model == EV_MODEL_PROJECTED;
+    if (!isfinite(g->ftol)) g->ftol = proj ? 1e-12 : 1e-10;
+    memset(rp, 0, sizeof *rp);
+    rp->model = g->model;
+    rp->vae.S0 = g->S0;
+    rp->vae.gamma = g->gamma;
+    rp->vae.kV = g->kV;
+    rp->vae.kh = g->kh;
+    rp->vae.h0 = g->h0;
+    rp->vae.kP = g->kP;
+    rp->vae.L0 = g->kP > 0 ? g->L0 : 0.0;
+    rp->vae.asymmetric = g->asym;
+    rp->vae.general = g->general;
+    rp->kA = g->kA;
+    rp->free_box = g->free_box;
+    rp->xi = g->control == EV_CONTROL_XI ? g->a : g->xi;
+    int method = g->method;
+    if (method < 0) method = ev_relax_newton_unsupported(rp) ? EV_MIN_FIRE : EV_MIN_NEWTON;
+    g->method = method;
+    if (g->max_steps < 0) g->max_steps = method == EV_MIN_NEWTON ? 2000 : 1000000; /* a Newton step costs ~100 gradients */
+    if (g->critical_budget > 0 && method != EV_MIN_NEWTON)
+        ev_usage_error(prog, "--critical-budget needs the newton minimizer");
+    if (g->critical_budget < 0) g->critical_budget = method == EV_MIN_NEWTON ? EV_RELAX_CRITICAL_BUDGET : 0;
+    rp->method = method;
+    rp->critical_budget = g->critical_budget;
+    ev_minimize_defaults(method, &rp->mopts);
+    if (isfinite(g->dt)) rp->mopts.dt = g->dt;
+    if (isfinite(g->dt_max)) rp->mopts.dt_max = g->dt_max;
+    if (isfinite(g->dt_stiff)) rp->mopts.dt_stiffness = g->dt_stiff;
+    if (rp->mopts.dt_max < rp->mopts.dt) rp->mopts.dt_max = rp->mopts.dt;
+    rp->ftol = g->ftol;
+    rp->max_steps = g->max_steps;
+    rp->threshold = g->threshold;
+    rp->perturb = g->perturb;
+    rp->seed = (unsigned long)g->seed;
+    rp->perturb_once = g->perturb_once;
+    rp->predictor = g->predictor;
+    rp->cusps = g->cusps;
+    const char *no_newton = method == EV_MIN_NEWTON ? ev_relax_newton_unsupported(rp) : NULL;
     if (no_newton) ev_usage_error(prog, "%s", no_newton);
-    const char *cname = control == EV_CONTROL_XI ? "xi" : control == EV_CONTROL_P0 ? "p0" : "gamma";
+}
 
-    gsl_set_error_handler_off();
-    ev_h5_init();
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
+/* The effective command: every option that decides the datasets, defaults
+ * included, so that it reproduces the file. */
+static void effective_command(const args *g, const ev_relax_params *rp, const char *output, ev_cmd *e)
+{
+    const int proj = g->model == EV_MODEL_PROJECTED;
+    ev_cmd_word(e, prog);
+    ev_cmd_word(e, g->input);
+    ev_cmd_str(e, "--model", proj ? "projected" : "vae");
+    if (!(proj && g->control == EV_CONTROL_P0)) {
+        ev_cmd_double(e, "--S0", g->S0);
+        ev_cmd_double(e, "--gamma", g->gamma);
+    }
+    if (proj) {
+        ev_cmd_double(e, "--kA", g->kA);
+    } else {
+        ev_cmd_double(e, "--kV", g->kV);
+        ev_cmd_double(e, "--kh", g->kh);
+        ev_cmd_double(e, "--h0", g->h0);
+        ev_cmd_double(e, "--kP", g->kP);
+        if (g->kP > 0) ev_cmd_double(e, "--L0", g->L0);
+        if (g->asym) ev_cmd_word(e, "--asymmetric");
+        if (g->general) ev_cmd_word(e, "--general-geometry");
+        if (g->free_box) ev_cmd_word(e, "--free-box");
+    }
+    if (g->nsweeps == 0) {
+        ev_cmd_double(e, "--xi", g->xi);
+    } else {
+        char r[96];
+        snprintf(r, sizeof r, "%.17g:%.17g:%ld", g->a, g->b, g->nsweep);
+        ev_cmd_str(e, g->sweep_opt, r);
+        if (g->control == EV_CONTROL_GAMMA) ev_cmd_double(e, "--xi", g->xi);
+    }
+    if (g->refine > 0) ev_cmd_double(e, "--refine", g->refine);
+    ev_cmd_double(e, "--threshold", g->threshold);
+    ev_cmd_double(e, "--perturb", g->perturb);
+    if (g->perturb_once) ev_cmd_word(e, "--perturb-once");
+    ev_cmd_long(e, "--seed", g->seed);
+    ev_cmd_str(e, "--predictor", g->predictor == EV_PREDICT_SECANT ? "secant" : "none");
+    ev_cmd_str(e, "--cusps", g->cusps ? "resolve" : "off");
+    ev_cmd_str(e, "--minimizer", ev_minimize_method_name(g->method));
+    ev_cmd_double(e, "--ftol", g->ftol);
+    ev_cmd_long(e, "--max-steps", g->max_steps);
+    if (g->method == EV_MIN_NEWTON) ev_cmd_long(e, "--critical-budget", g->critical_budget);
+    if (g->method == EV_MIN_FIRE || g->method == EV_MIN_EULER) ev_cmd_double(e, "--dt", rp->mopts.dt);
+    if (g->method == EV_MIN_FIRE) {
+        ev_cmd_double(e, "--dt-max", rp->mopts.dt_max);
+        ev_cmd_double(e, "--dt-stiffness", rp->mopts.dt_stiffness);
+    }
+    ev_cmd_str(e, "-o", output);
+}
 
-    ev_tissue *t = NULL;
-    if (ev_tissue_load(input, &t, NULL)) {
-        ev_report_error(prog);
-        return EV_EXIT_INPUT;
-    }
-    double *values = malloc((size_t)nsweep * sizeof *values);
-    ev_relax *r = values ? ev_relax_alloc(t, &rp) : NULL;
-    ev_sweep *sw = r ? ev_sweep_alloc(t->nc, t->nv, !proj && asym) : NULL;
-    ev_h5out *out = NULL;
-    int st = EV_OK, exit_code = EV_EXIT_OK;
-    if (!sw) {
-        ev_report_error(prog);
-        exit_code = EV_EXIT_INPUT;
-        goto done;
-    }
-    snprintf(sw->model, sizeof sw->model, "%s", proj ? "projected" : "vae");
-    snprintf(sw->control, sizeof sw->control, "%s", cname);
-    for (long i = 0; i < nsweep; i++) values[i] = nsweep == 1 ? a : a + (b - a) * (double)i / (double)(nsweep - 1);
-
-    const int cusps_on = cusps && (model == EV_MODEL_PROJECTED || (!asym && !general && !free_box));
-    report_ctx rc = {.cname = cname, .ftol = ftol, .max_steps = max_steps, .cusps = cusps_on};
-    ev_progress_init(&rc.prog, progress, quiet);
-    double t0 = ev_wall_time();
-    st = ev_relax_sweep(r, control, values, (int)nsweep, refine, sw, report, &rc);
-    ev_progress_end(&rc.prog);
-    if (st) {
-        ev_report_error(prog);
-        exit_code = EV_EXIT_INPUT;
-        goto done;
-    }
-    int ncount[4] = {0, 0, 0, 0}, nsaddle = 0;
+/* Warnings for critical states and the one-line summary on stderr. */
+static void summarize(const args *g, const ev_sweep *sw, const char *cname, int quiet, double seconds, int ncount[4],
+                      int *nsaddle)
+{
+    for (int i = 0; i < 4; i++) ncount[i] = 0;
+    *nsaddle = 0;
     for (int i = 0; i < sw->n; i++) {
         ncount[sw->rows[i].status]++;
-        nsaddle += sw->rows[i].saddle == 1;
+        *nsaddle += sw->rows[i].saddle == 1;
         if (sw->rows[i].status == EV_STATUS_CRITICAL)
             fprintf(stderr, "%s: state at %s = %.10g is critical: at a crossing, not converged within %ld iterations "
                             "(max force %.3g), lowest curvature %.3g of max|diag H| (<= " STR(EV_RELAX_SOFT) ")\n",
@@ -369,57 +389,59 @@ int main(int argc, char **argv)
     if (!quiet)
         fprintf(stderr, "%s: %d states (%d by refinement): %d converged, %d with collapsed sides, %d critical, %d capped "
                         "(%s), %.2f s\n",
-                prog, sw->n, sw->n - (int)nsweep, ncount[0], ncount[1], ncount[2], ncount[3],
-                ev_minimize_method_name(method), ev_wall_time() - t0);
+                prog, sw->n, sw->n - (int)g->nsweep, ncount[0], ncount[1], ncount[2], ncount[3],
+                ev_minimize_method_name(g->method), seconds);
+}
 
-    if ((st = ev_h5out_open(output, &out))) goto write_fail;
-    hid_t f = out->file;
-    if ((st = ev_h5_write_provenance(f, EV_SWEEP_SCHEMA, EV_SWEEP_SCHEMA_VERSION, "epivae-relax3d " EV_VERSION, argc,
-                                     cmd)))
-        goto write_fail;
+/* The run's parameters as root attributes (docs/FORMAT-sweep.md). */
+static int write_attributes(hid_t f, const args *g, const ev_relax_params *rp, const ev_sweep *sw, const ev_tissue *t,
+                            const char *cname, int cusps_on, const int ncount[4], int nsaddle)
+{
+    const int proj = g->model == EV_MODEL_PROJECTED;
+    int st = EV_OK;
 #define AS(name, v) if (!st) st = ev_h5_attr_write_string(f, name, v)
 #define AD(name, v) if (!st) st = ev_h5_attr_write_double(f, name, v)
 #define AI(name, v) if (!st) st = ev_h5_attr_write_int(f, name, v)
     AS("model", sw->model);
     AS("control", cname);
-    AS("control_option", sweep_opt);
-    AD("sweep_start", a);
-    AD("sweep_stop", b);
-    AI("sweep_steps", nsweep);
-    if (!(proj && control == EV_CONTROL_P0)) {
-        AD("S0", S0);
-        AD("gamma", gamma);
+    AS("control_option", g->sweep_opt);
+    AD("sweep_start", g->a);
+    AD("sweep_stop", g->b);
+    AI("sweep_steps", g->nsweep);
+    if (!(proj && g->control == EV_CONTROL_P0)) {
+        AD("S0", g->S0);
+        AD("gamma", g->gamma);
     }
-    if (control == EV_CONTROL_GAMMA) AD("xi", xi);
+    if (g->control == EV_CONTROL_GAMMA) AD("xi", g->xi);
     if (proj) {
-        AD("kA", kA);
+        AD("kA", g->kA);
     } else {
-        AD("kV", kV);
-        AD("kh", kh);
-        AD("h0", h0);
-        AD("kP", kP);
-        AD("L0", kP > 0 ? L0 : NAN);
-        AI("asymmetric", asym);
-        AS("geometry", (asym || general) ? "general (SM I triangulation)" : "prism (closed form)");
-        AI("free_box", free_box);
+        AD("kV", g->kV);
+        AD("kh", g->kh);
+        AD("h0", g->h0);
+        AD("kP", g->kP);
+        AD("L0", g->kP > 0 ? g->L0 : NAN);
+        AI("asymmetric", g->asym);
+        AS("geometry", (g->asym || g->general) ? "general (SM I triangulation)" : "prism (closed form)");
+        AI("free_box", g->free_box);
     }
-    AD("perturb", perturb);
-    AI("seed", seed);
-    AI("perturb_once", perturb_once);
-    AS("predictor", predictor == EV_PREDICT_SECANT && !free_box ? "secant" : "none");
+    AD("perturb", g->perturb);
+    AI("seed", g->seed);
+    AI("perturb_once", g->perturb_once);
+    AS("predictor", g->predictor == EV_PREDICT_SECANT && !g->free_box ? "secant" : "none");
     AS("cusps", cusps_on ? "resolve" : "off");
-    AS("minimizer", ev_minimize_method_name(method));
-    AS("minimizer_option", auto_method ? "auto" : ev_minimize_method_name(method));
-    AI("critical_budget", critical_budget);
-    AD("ftol", ftol);
-    AI("max_steps", max_steps);
-    if (method == EV_MIN_FIRE || method == EV_MIN_EULER) AD("dt", rp.mopts.dt);
-    if (method == EV_MIN_FIRE) {
-        AD("dt_max", rp.mopts.dt_max);
-        AD("dt_stiffness", rp.mopts.dt_stiffness);
+    AS("minimizer", ev_minimize_method_name(g->method));
+    AS("minimizer_option", g->method_auto ? "auto" : ev_minimize_method_name(g->method));
+    AI("critical_budget", g->critical_budget);
+    AD("ftol", g->ftol);
+    AI("max_steps", g->max_steps);
+    if (g->method == EV_MIN_FIRE || g->method == EV_MIN_EULER) AD("dt", rp->mopts.dt);
+    if (g->method == EV_MIN_FIRE) {
+        AD("dt_max", rp->mopts.dt_max);
+        AD("dt_stiffness", rp->mopts.dt_stiffness);
     }
-    AD("refine", refine);
-    AD("threshold", threshold);
+    AD("refine", g->refine);
+    AD("threshold", g->threshold);
     AS("compatibility", EV_SWEEP_COMPATIBILITY);
     AS("topology", cusps_on ? "fixed (no T1 transitions; a side may end at zero length, a vertex of degree 4)"
                             : "fixed (no T1 transitions)");
@@ -433,23 +455,92 @@ int main(int argc, char **argv)
 #undef AS
 #undef AD
 #undef AI
-    if (st) goto write_fail;
-    if ((st = ev_sweep_write(f, sw))) goto write_fail;
-    if ((st = write_group_tissue(f, "input", t))) goto write_fail;
-    st = ev_h5out_commit(out);
-    out = NULL;
-    if (st) goto write_fail;
+    return st;
+}
+
+/* The sweep file: provenance, attributes, the states, the input tissue. */
+static int write_output(const char *output, const ev_cli *cli, const ev_cmd *eff, const args *g,
+                        const ev_relax_params *rp, const ev_sweep *sw, const ev_tissue *t, const char *cname,
+                        int cusps_on, const int ncount[4], int nsaddle)
+{
+    char producer[256];
+    ev_cli_producer(prog, producer, sizeof producer);
+    ev_h5out *out = NULL;
+    int st = ev_h5out_open(output, &out);
+    if (st) return st;
+    hid_t f = out->file;
+    st = ev_h5_write_provenance(f, EV_SWEEP_SCHEMA, EV_SWEEP_SCHEMA_VERSION, producer, eff->argc, eff->argv);
+    if (!st) st = ev_h5_write_command(f, "command_line", cli->argc, cli->argv);
+    if (!st) st = write_attributes(f, g, rp, sw, t, cname, cusps_on, ncount, nsaddle);
+    if (!st) st = ev_sweep_write(f, sw);
+    if (!st) st = write_group_tissue(f, "input", t);
+    if (st) {
+        ev_h5out_abort(out);
+        return st;
+    }
+    return ev_h5out_commit(out);
+}
+
+int main(int argc, char **argv)
+{
+    /* static: reachable (not a leak) when an option error or --help exits early */
+    static ev_cli cli = {.prog = "epivae-relax3d", .usage = usage};
+    args g;
+    args_default(&g);
+    int first = ev_cli_parse(&cli, argc, argv, opts, on_option, &g);
+    g.method_auto = g.method < 0;
+    check_args(&g, &cli, first, argc, argv);
+    ev_relax_params rp;
+    map_params(&g, &rp);
+    const int proj = g.model == EV_MODEL_PROJECTED;
+    const char *cname = g.control == EV_CONTROL_XI ? "xi" : g.control == EV_CONTROL_P0 ? "p0" : "gamma";
+    ev_cmd eff;
+    ev_cmd_init(&eff);
+    effective_command(&g, &rp, cli.output, &eff);
+
+    gsl_set_error_handler_off();
+    ev_h5_init();
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+
+    ev_tissue *t = NULL;
+    double *values = NULL;
+    ev_relax *r = NULL;
+    ev_sweep *sw = NULL;
+    int exit_code = EV_EXIT_OK;
+    if (ev_cmd_check(&eff) || ev_tissue_load(g.input, &t, NULL)) goto fail;
+    values = malloc((size_t)g.nsweep * sizeof *values);
+    r = values ? ev_relax_alloc(t, &rp) : NULL;
+    sw = r ? ev_sweep_alloc(t->nc, t->nv, !proj && g.asym) : NULL;
+    if (!sw) goto fail;
+    snprintf(sw->model, sizeof sw->model, "%s", proj ? "projected" : "vae");
+    snprintf(sw->control, sizeof sw->control, "%s", cname);
+    for (long i = 0; i < g.nsweep; i++)
+        values[i] = g.nsweep == 1 ? g.a : g.a + (g.b - g.a) * (double)i / (double)(g.nsweep - 1);
+
+    const int cusps_on = g.cusps && (proj || (!g.asym && !g.general && !g.free_box));
+    report_ctx rc = {.cname = cname, .ftol = g.ftol, .max_steps = g.max_steps, .cusps = cusps_on};
+    ev_progress_init(&rc.prog, cli.progress, cli.quiet);
+    double t0 = ev_wall_time();
+    int st = ev_relax_sweep(r, g.control, values, (int)g.nsweep, g.refine, sw, report, &rc);
+    ev_progress_end(&rc.prog);
+    if (st) goto fail;
+    int ncount[4], nsaddle;
+    summarize(&g, sw, cname, cli.quiet, ev_wall_time() - t0, ncount, &nsaddle);
+    if ((st = write_output(cli.output, &cli, &eff, &g, &rp, sw, t, cname, cusps_on, ncount, nsaddle))) {
+        ev_error_prefix(st, "%s", strcmp(cli.output, "-") == 0 ? "<stdout>" : cli.output);
+        goto fail;
+    }
     goto done;
-write_fail:
-    ev_error_prefix(st, "%s", strcmp(output, "-") == 0 ? "<stdout>" : output);
+fail:
     ev_report_error(prog);
-    ev_h5out_abort(out);
     exit_code = EV_EXIT_INPUT;
 done:
     ev_sweep_free(sw);
     ev_relax_free(r);
     ev_tissue_free(t);
     free(values);
-    free(cmd);
+    ev_cmd_free(&eff);
+    ev_cli_free(&cli);
     return exit_code;
 }

@@ -2,8 +2,10 @@
 #include "ev_cli.h"
 
 #include "ev_error.h"
+#include "ev_version.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -46,13 +48,22 @@ int ev_parse_range(const char *s, double *a, double *b, long *n)
     return 0;
 }
 
+static const char *stored_file; /* ev_usage_error_stored */
+
+void ev_usage_error_stored(const char *file) { stored_file = file; }
+
 void ev_usage_error(const char *prog, const char *fmt, ...)
 {
     va_list ap;
-    fprintf(stderr, "%s: ", prog);
+    if (stored_file) fprintf(stderr, "%s: %s: stored command line is invalid: ", prog, stored_file);
+    else fprintf(stderr, "%s: ", prog);
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
+    if (stored_file) {
+        fputc('\n', stderr);
+        exit(EV_EXIT_INPUT);
+    }
     fprintf(stderr, "\nTry '%s --help'.\n", prog);
     exit(EV_EXIT_USAGE);
 }
@@ -119,4 +130,161 @@ void ev_progress_update(ev_progress *p, const char *label, double done, double t
 void ev_progress_end(ev_progress *p)
 {
     if (p->enabled && p->last >= 0) fputc('\n', stderr);
+}
+
+/* ---- one option grammar ---- */
+
+enum { ID_HELP = 0x10000, ID_VERSION, ID_PROGRESS, ID_QUIET };
+
+int ev_cli_parse(ev_cli *cli, int argc, char **argv, const ev_cli_opt *opts, ev_cli_handler handle, void *ctx)
+{
+    static const ev_cli_opt common[] = {{"help", 0, ID_HELP},         {"version", 0, ID_VERSION},
+                                        {"output", 1, 'o'},           {"progress", 0, ID_PROGRESS},
+                                        {"quiet", 0, ID_QUIET},       {NULL, 0, 0}};
+    size_t n = 0;
+    while (opts && opts[n].name) n++;
+    size_t ncommon = sizeof common / sizeof common[0] - 1;
+    struct option *lo = calloc(n + ncommon + 1, sizeof *lo);
+    cli->argv = malloc(((size_t)argc + 1) * sizeof *cli->argv);
+    if (!lo || !cli->argv) {
+        free(lo);
+        ev_usage_error(cli->prog, "out of memory");
+    }
+    memcpy(cli->argv, argv, (size_t)argc * sizeof *argv);
+    cli->argv[argc] = NULL;
+    cli->argc = argc;
+    cli->output = NULL;
+    cli->progress = cli->quiet = 0;
+    for (size_t i = 0; i < n + ncommon; i++) {
+        const ev_cli_opt *o = i < n ? &opts[i] : &common[i - n];
+        lo[i] = (struct option){o->name, o->has_arg ? required_argument : no_argument, NULL, o->id};
+    }
+    int c, idx;
+    opterr = 0;
+    optind = 0; /* glibc: full reinitialization, so a second command line parses afresh */
+    while ((c = getopt_long(argc, argv, ":ho:", lo, (idx = -1, &idx))) != -1) {
+        char name[128];
+        if (idx >= 0) snprintf(name, sizeof name, "--%s", lo[idx].name);
+        else if (c != ':' && c != '?') snprintf(name, sizeof name, "-%c", c);
+        else if (optopt > 0 && optopt < 128) snprintf(name, sizeof name, "-%c", optopt);
+        else snprintf(name, sizeof name, "%s", argv[optind - 1]);
+        switch (c) {
+        case 'h':
+        case ID_HELP:
+            free(lo);
+            cli->usage(stdout);
+            exit(EV_EXIT_OK);
+        case ID_VERSION:
+            free(lo);
+            ev_cli_print_version(cli->prog);
+            exit(EV_EXIT_OK);
+        case 'o': cli->output = optarg; break;
+        case ID_PROGRESS: cli->progress = 1; break;
+        case ID_QUIET: cli->quiet = 1; break;
+        case ':': {
+            free(lo);
+            ev_usage_error(cli->prog, "option '%s' needs a value", name);
+        }
+        case '?': {
+            free(lo);
+            ev_usage_error(cli->prog, "unknown or ambiguous option '%s'", name);
+        }
+        default: handle(ctx, c, name, optarg); break;
+        }
+    }
+    free(lo);
+    return optind;
+}
+
+void ev_cli_free(ev_cli *cli)
+{
+    if (!cli) return;
+    free(cli->argv);
+    cli->argv = NULL;
+    cli->argc = 0;
+}
+
+void ev_cli_check_output(const ev_cli *cli)
+{
+    if (cli->output && strcmp(cli->output, "-") == 0 && isatty(STDOUT_FILENO))
+        ev_usage_error(cli->prog, "refusing to write HDF5 to a terminal (-o -): redirect or pipe standard output");
+}
+
+void ev_cli_producer(const char *prog, char *buf, size_t size)
+{
+    const char *d = ev_build_describe();
+    if (strcmp(d, EV_VERSION) == 0 || !*d) snprintf(buf, size, "%s %s", prog, EV_VERSION);
+    else snprintf(buf, size, "%s %s (%s)", prog, EV_VERSION, d);
+}
+
+void ev_cli_print_version(const char *prog)
+{
+    char buf[256];
+    ev_cli_producer(prog, buf, sizeof buf);
+    printf("%s\n", buf);
+}
+
+/* ---- the effective command ---- */
+
+void ev_cmd_init(ev_cmd *c) { memset(c, 0, sizeof *c); }
+
+void ev_cmd_word(ev_cmd *c, const char *w)
+{
+    if (c->failed) return;
+    if (c->argc + 2 > c->cap) {
+        int cap = c->cap ? 2 * c->cap : 32;
+        char **a = realloc(c->argv, (size_t)cap * sizeof *a);
+        if (!a) {
+            c->failed = 1;
+            return;
+        }
+        c->argv = a;
+        c->cap = cap;
+    }
+    size_t l = strlen(w) + 1;
+    char *s = malloc(l);
+    if (!s) {
+        c->failed = 1;
+        return;
+    }
+    memcpy(s, w, l);
+    c->argv[c->argc++] = s;
+    c->argv[c->argc] = NULL;
+}
+
+void ev_cmd_str(ev_cmd *c, const char *opt, const char *v)
+{
+    ev_cmd_word(c, opt);
+    ev_cmd_word(c, v);
+}
+
+void ev_cmd_double(ev_cmd *c, const char *opt, double v)
+{
+    char b[40];
+    if (isinf(v)) snprintf(b, sizeof b, "%s", v > 0 ? "inf" : "-inf");
+    else /* the shortest %g that reads back as v */
+        for (int prec = 15; prec <= 17; prec++) {
+            snprintf(b, sizeof b, "%.*g", prec, v);
+            if (strtod(b, NULL) == v) break;
+        }
+    ev_cmd_str(c, opt, b);
+}
+
+void ev_cmd_long(ev_cmd *c, const char *opt, long v)
+{
+    char b[32];
+    snprintf(b, sizeof b, "%ld", v);
+    ev_cmd_str(c, opt, b);
+}
+
+int ev_cmd_check(const ev_cmd *c)
+{
+    return c->failed ? ev_error_set(EV_ENOMEM, "out of memory") : EV_OK;
+}
+
+void ev_cmd_free(ev_cmd *c)
+{
+    for (int i = 0; i < c->argc; i++) free(c->argv[i]);
+    free(c->argv);
+    ev_cmd_init(c);
 }

@@ -41,9 +41,14 @@ void ev_h5out_abort(ev_h5out *out);  /* closes, removes the temp file, frees; NU
 void ev_h5out_unlink_pending(void);
 
 /* Root attributes every file carries: schema, schema_version, producer
- * ("epivae-xxx VERSION"), command (argv joined with spaces). */
+ * ("epivae-xxx VERSION", ev_cli_producer), command (argv joined with spaces,
+ * ev_h5_write_command). */
 int ev_h5_write_provenance(hid_t file, const char *schema, int version, const char *producer,
                            int argc, char **argv);
+/* Attribute `name` of file: argv[0..argc) joined with spaces, each word that
+ * a POSIX shell would split or expand in single quotes, so that the string
+ * pasted into sh runs the same command. */
+int ev_h5_write_command(hid_t file, const char *name, int argc, char **argv);
 /* Refuse a file whose root "schema" is missing or differs from expected;
  * *version (may be NULL) receives schema_version. */
 int ev_h5_check_schema(hid_t file, const char *expected, int *version);

@@ -529,7 +529,7 @@ int ev_h5_attr_read_int(hid_t loc, const char *name, int64_t *value)
     return attr_read_number(loc, name, H5T_INTEGER, H5T_NATIVE_INT64, value);
 }
 
-int ev_h5_write_provenance(hid_t file, const char *schema, int version, const char *producer, int argc, char **argv)
+int ev_h5_write_command(hid_t file, const char *name, int argc, char **argv)
 {
     size_t len = 1;
     for (int i = 0; i < argc; i++) len += strlen(argv[i]) * 4 + 3;
@@ -552,11 +552,17 @@ int ev_h5_write_provenance(hid_t file, const char *schema, int version, const ch
         }
     }
     *p = '\0';
+    int st = ev_h5_attr_write_string(file, name, cmd);
+    free(cmd);
+    return st;
+}
+
+int ev_h5_write_provenance(hid_t file, const char *schema, int version, const char *producer, int argc, char **argv)
+{
     int st = ev_h5_attr_write_string(file, "schema", schema);
     if (!st) st = ev_h5_attr_write_int(file, "schema_version", version);
     if (!st) st = ev_h5_attr_write_string(file, "producer", producer);
-    if (!st) st = ev_h5_attr_write_string(file, "command", cmd);
-    free(cmd);
+    if (!st) st = ev_h5_write_command(file, "command", argc, argv);
     return st;
 }
 

@@ -57,13 +57,13 @@ for r in xoshiro256ss-x8 xoshiro256ss; do
     "$GEN" $SMALL --rng $r -o k0.h5
     for v in EPIVAE_NO_AVX512 EPIVAE_NO_AVX2; do
         env $v=1 "$GEN" $SMALL --rng $r -o k1.h5
-        $PY "$H5CMP" k0.h5 k1.h5 --ignore-attr command >/dev/null && ok "$r: $v=1 gives the same datasets" || bad "$r: $v=1 changes the result"
+        $PY "$H5CMP" k0.h5 k1.h5 --ignore-attr command --ignore-attr command_line >/dev/null && ok "$r: $v=1 gives the same datasets" || bad "$r: $v=1 changes the result"
     done
 done
 "$GEN" $SMALL --seed 4 -o b.h5
 $PY "$H5CMP" a.h5 b.h5 2>/dev/null && bad "seed 3 and 4 agree" || ok "seeds differ"
 # pipe = file, dataset by dataset (the command attribute differs by "-o -")
-"$GEN" $SMALL -o - > pipe.h5 && $PY "$H5CMP" --ignore-attr command a.h5 pipe.h5 && ok "pipe = file" || bad "pipe differs from file"
+"$GEN" $SMALL -o - > pipe.h5 && $PY "$H5CMP" --ignore-attr command --ignore-attr command_line a.h5 pipe.h5 && ok "pipe = file" || bad "pipe differs from file"
 # the written tissue is valid and wrapped
 $PY - a.h5 <<'PYEOF' && ok "schema, history, attributes" || bad "content"
 import sys, h5py, numpy as np
@@ -92,7 +92,7 @@ $PY -c "import h5py,sys; f=h5py.File('ck.h5','r'); sys.exit(0 if f['checkpoint']
 rm c.h5
 "$GEN" --resume ck.h5 --quiet || bad "resume"
 cmp -s c.h5 c_ref.h5 && ok "resume from periodic checkpoint: same bytes" || bad "resumed output differs"
-"$GEN" --resume ck.h5 --quiet -o c2.h5 && $PY "$H5CMP" c2.h5 c_ref.h5 && ok "resume to another file" || bad "resume -o"
+"$GEN" --resume ck.h5 --quiet -o c2.h5 && $PY "$H5CMP" c2.h5 c_ref.h5 --ignore-attr command && ok "resume to another file" || bad "resume -o"
 
 # interrupted by SIGINT / SIGTERM: exit 130 / 143, checkpoint written, no output; resume = uninterrupted
 LONG="--nx 8 --ny 8 --melt-time 300 --quench-rate 0.1 --relax-time 300 --seed 9 --quiet"

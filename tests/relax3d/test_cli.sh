@@ -16,8 +16,9 @@ bad() { echo "FAIL: $*"; fail=1; }
 "$MK" 4 4 "$T/hex.h5" || { echo "cannot make lattice"; exit 1; }
 
 "$R" --help > "$T/help" 2>&1 && grep -q "Usage" "$T/help" && ok "--help" || bad "--help"
-# the version is meson.build's (core/base/ev_version.h.in), not a second copy in a header
-"$R" --version | grep -qx "epivae-relax3d ${EPIVAE_VERSION:?}" && ok "--version is $EPIVAE_VERSION" \
+# the version is meson.build's (core/base/ev_version.h.in), not a second copy in a header, and the
+# git describe of the build beside it when it differs
+"$R" --version | grep -Eqx "epivae-relax3d ${EPIVAE_VERSION:?}( \([^ ]+\))?" && ok "--version is $EPIVAE_VERSION" \
     || bad "--version: $("$R" --version) (meson: $EPIVAE_VERSION)"
 
 usage_case() { # description, args...

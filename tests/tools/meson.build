@@ -2,3 +2,7 @@
 test('xdmf', find_program('sh'),
   args : [files('test_xdmf.sh'), write_sample, files('../../tools/epivae-xdmf'), files('check_xdmf.py')],
   env : test_env, suite : 'tools', timeout : 180)
+# One option grammar: the table of issue 20 (-h, --opt=value, prefixes, -oFILE, --output, --, -o - to a
+# terminal, --progress) for the three tools, printed with yes/no per cell; fails on any no.
+test('cli_table', find_program('/usr/bin/python3'), args : [files('test_cli_table.py'), meson.project_build_root()],
+  depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'tools', timeout : 300)

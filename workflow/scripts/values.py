@@ -41,7 +41,7 @@ def made_by():
         except (OSError, subprocess.CalledProcessError):
             return ""
     tool = os.path.join(sp.get("bin", "build"), "relax3d", "epivae-relax3d")
-    version = run(tool, "--version").split()[-1:] or ["(version unknown)"]
+    version = run(tool, "--version").split()[1:2] or ["(version unknown)"]
     commit = run("git", "rev-parse", "--short", "HEAD") or "unknown"
     if run("git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!figures", ":!docs/img"):
         commit += "-dirty"

@@ -1,0 +1,142 @@
+#!/usr/bin/python3
+"""The command-line grammar of the three tools, one row a tool, one column a
+habit (issue 20's table): -h, --opt=value, a unique prefix, -oFILE, --output
+FILE, -- ending the options, -o - refused when stdout is a terminal (a pty),
+--progress printing something on stderr. Prints the table with yes/no per
+cell; exits 1 on any "no". Usage: test_cli_table.py BUILD_DIR"""
+import os
+import pty
+import subprocess
+import sys
+import tempfile
+import threading
+
+B = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.environ["EPIVAE_BUILD"])
+GEN = os.path.join(B, "generator", "epivae-generate")
+REL = os.path.join(B, "relax3d", "epivae-relax3d")
+ANA = os.path.join(B, "analysis", "epivae-analyze")
+T = tempfile.mkdtemp(prefix="cli-table-")
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, cwd=T, capture_output=True, **kw)
+
+
+def made(cmd, path):
+    """cmd exits 0 and writes path (fresh)."""
+    p = os.path.join(T, path)
+    if os.path.exists(p):
+        os.remove(p)
+    r = run(cmd)
+    return r.returncode == 0 and os.path.getsize(p) > 0 if os.path.exists(p) else False
+
+
+def tty_refused(cmd):
+    """cmd with stdout a terminal: exit 2, one 'prog:' line on stderr, nothing on the terminal."""
+    master, slave = pty.openpty()
+    shown = bytearray()
+
+    def drain():  # the terminal's reader, so that a tool writing to it never blocks
+        while True:
+            try:
+                b = os.read(master, 65536)
+            except OSError:
+                return
+            if not b:
+                return
+            shown.extend(b)
+
+    reader = threading.Thread(target=drain, daemon=True)
+    reader.start()
+    try:
+        r = subprocess.run(cmd + ["-o", "-"], cwd=T, stdout=slave, stderr=subprocess.PIPE, timeout=120)
+    except subprocess.TimeoutExpired:
+        return False
+    finally:
+        os.close(slave)
+    reader.join(5)
+    os.close(master)
+    prog = os.path.basename(cmd[0]).encode()
+    err = [l for l in r.stderr.splitlines() if l.startswith(prog + b": ")]
+    return r.returncode == 2 and len(err) == 1 and b"terminal" in err[0] and not shown
+
+
+# inputs: a 4 x 4 hexagonal tissue, one under a name that looks like an option, and a sweep of it
+hexargs = ["--preset", "hex", "--nx", "4", "--ny", "4", "--quiet"]
+assert run([GEN] + hexargs + ["-o", "hex.h5"]).returncode == 0, "cannot make the input tissue"
+os.link(os.path.join(T, "hex.h5"), os.path.join(T, "-hex.h5"))
+sweep = ["--model", "projected", "--p0-sweep", "3.7:3.8:2", "--quiet"]
+assert run([REL, "hex.h5"] + sweep + ["-o", "s.h5"]).returncode == 0, "cannot make the input sweep"
+
+tools = {
+    "generate": dict(
+        help=[GEN, "-h"],
+        eq=([GEN, "--preset=hex", "--nx=4", "--ny=4", "--quiet", "--output=o.h5"], "o.h5"),
+        prefix=([GEN, "--pres", "hex", "--nx", "4", "--ny", "4", "--qui", "-o", "o.h5"], "o.h5"),
+        ofile=([GEN] + hexargs + ["-oo.h5"], "o.h5"),
+        output=([GEN] + hexargs + ["--output", "o.h5"], "o.h5"),
+        # no operands: after "--" a word is an operand, refused (exit 2); "--" alone ends the options
+        dashdash=lambda: made([GEN] + hexargs + ["-o", "o.h5", "--"], "o.h5")
+        and run([GEN] + hexargs + ["-o", "o.h5", "--", "--nx"]).returncode == 2,
+        tty=[GEN] + hexargs,
+        progress=([GEN, "--nx", "4", "--ny", "4", "--melt-time", "2", "--relax-time", "1", "--progress", "-o", "o.h5"],
+                  b"step"),
+    ),
+    "relax3d": dict(
+        help=[REL, "-h"],
+        eq=([REL, "hex.h5", "--model=projected", "--p0-sweep=3.7:3.8:2", "--quiet", "--output=o.h5"], "o.h5"),
+        prefix=([REL, "hex.h5", "--mod", "projected", "--p0-s", "3.7:3.8:2", "--qui", "-o", "o.h5"], "o.h5"),
+        ofile=([REL, "hex.h5"] + sweep + ["-oo.h5"], "o.h5"),
+        output=([REL, "hex.h5"] + sweep + ["--output", "o.h5"], "o.h5"),
+        dashdash=lambda: made([REL] + sweep + ["-o", "o.h5", "--", "-hex.h5"], "o.h5"),
+        tty=[REL, "hex.h5"] + sweep,
+        progress=([REL, "hex.h5", "--model", "projected", "--p0-sweep", "3.7:3.8:2", "--progress", "-o", "o.h5"],
+                  b"relax3d"),
+    ),
+    "analyze": dict(
+        help=[ANA, "-h"],
+        eq=([ANA, "s.h5", "--bins=20", "--threshold=1e-6", "--output=o.h5"], "o.h5"),
+        prefix=([ANA, "s.h5", "--bin", "20", "--thr", "1e-6", "-o", "o.h5"], "o.h5"),
+        ofile=([ANA, "s.h5", "-oo.h5"], "o.h5"),
+        output=([ANA, "s.h5", "--output", "o.h5"], "o.h5"),
+        dashdash=lambda: made([ANA, "-o", "o.h5", "--", "-hex.h5"], "o.h5"),
+        tty=[ANA, "s.h5"],
+        progress=([ANA, "hex.h5", "s.h5", "--progress"], b"file 2/2"),
+    ),
+}
+
+columns = [("-h", "help"), ("--opt=value", "eq"), ("prefix", "prefix"), ("-oFILE", "ofile"),
+           ("--output FILE", "output"), ("--", "dashdash"), ("-o - tty", "tty"), ("--progress", "progress")]
+
+
+def check(kind, spec):
+    if kind == "help":
+        r = run(spec)
+        return r.returncode == 0 and b"Usage" in r.stdout and r.stderr == b""
+    if kind in ("eq", "prefix", "ofile", "output"):
+        return made(*spec)
+    if kind == "dashdash":
+        return spec()
+    if kind == "tty":
+        return tty_refused(spec)
+    if kind == "progress":
+        cmd, want = spec
+        r = run(cmd)
+        return r.returncode == 0 and want in r.stderr
+    raise ValueError(kind)
+
+
+width = max(len(c) for c, _ in columns)
+print("| check | " + " | ".join(tools) + " |")
+print("|---|" + "---|" * len(tools))
+failed = 0
+for title, kind in columns:
+    cells = []
+    for name, spec in tools.items():
+        good = check(kind, spec[kind])
+        failed += not good
+        cells.append("yes" if good else "no")
+    print(f"| `{title}` | " + " | ".join(cells) + " |")
+subprocess.run(["rm", "-rf", T])
+print(f"{failed} cell(s) no" if failed else "every cell yes")
+sys.exit(1 if failed else 0)
