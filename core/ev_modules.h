@@ -28,6 +28,8 @@
 #include "ev_ou.h"
 #include "ev_integrate.h"
 #include "ev_integrate_io.h"
+#include "ev_target.h"       /* the search for a target d */
+#include "ev_generate_io.h"  /* a sample's root attributes and search record */
 
 /* core/relax */
 #include "ev_relax.h"

@@ -79,11 +79,7 @@ typedef struct config {
     ev_integrate_params par;
     int has_quench_seed;
     unsigned long quench_seed;
-    double target_d, d_tol;
-    long target_max;
-    long max_quads; /* accepted quadrilaterals with --target-d (-1: any) */
-    long quench_quads_limit; /* attempts with more after their quench are not relaxed (-1: none) */
-    double min_side;         /* accepted shortest side with --target-d (0: any) */
+    ev_target_params target; /* --target-d and its limits (target.d NAN: no search) */
     const char *out, *checkpoint, *resume;
     double ck_interval;
     int progress, quiet;
@@ -160,14 +156,14 @@ static void on_option(void *ctx, int id, const char *a, const char *val)
         c->quench_seed = (unsigned long)ev_opt_long(prog, a, val, 0, 4294967295L);
         break;
     case O_TARGET:
-        c->target_d = ev_opt_double(prog, a, val);
-        if (!(c->target_d >= 0 && c->target_d <= 1)) ev_usage_error(prog, "--target-d must lie in [0, 1], got '%s'", val);
+        c->target.d = ev_opt_double(prog, a, val);
+        if (!(c->target.d >= 0 && c->target.d <= 1)) ev_usage_error(prog, "--target-d must lie in [0, 1], got '%s'", val);
         break;
-    case O_DTOL: c->d_tol = ev_opt_positive(prog, a, val); break;
-    case O_TMAX: c->target_max = ev_opt_long(prog, a, val, 1, 10000); break;
-    case O_MAXQ: c->max_quads = ev_opt_long(prog, a, val, 0, 1000000000L); break;
-    case O_QQLIM: c->quench_quads_limit = ev_opt_long(prog, a, val, 0, 1000000000L); break;
-    case O_MINSIDE: c->min_side = ev_opt_positive(prog, a, val); break;
+    case O_DTOL: c->target.tolerance = ev_opt_positive(prog, a, val); break;
+    case O_TMAX: c->target.max_attempts = ev_opt_long(prog, a, val, 1, 10000); break;
+    case O_MAXQ: c->target.max_quads = ev_opt_long(prog, a, val, 0, 1000000000L); break;
+    case O_QQLIM: c->target.quench_quads_limit = ev_opt_long(prog, a, val, 0, 1000000000L); break;
+    case O_MINSIDE: c->target.min_side = ev_opt_positive(prog, a, val); break;
     case O_KEEP: c->keep_closest = 1; break;
     case O_CK: c->checkpoint = val; break;
     case O_CKINT: c->ck_interval = ev_opt_positive(prog, a, val); break;
@@ -186,11 +182,7 @@ static void config_default(config *c)
     ev_integrate_params_default(&c->par);
     c->preset = "none";
     c->nx = c->ny = 32;
-    c->target_d = NAN;
-    c->d_tol = 0.005;
-    c->target_max = 30;
-    c->max_quads = -1;
-    c->quench_quads_limit = -1;
+    ev_target_params_default(&c->target);
     c->ck_interval = 50.0;
 }
 
@@ -217,14 +209,14 @@ static void finish_run(config *c)
     if (c->resume) ev_usage_error(prog, "--resume takes only -o, --checkpoint, --progress, --quiet besides it");
     if (!c->out) ev_usage_error(prog, "no output given (-o FILE, or -o - for standard output)");
     if (ev_integrate_params_check(&c->par)) ev_usage_error(prog, "%s", ev_error_message());
-    if (!isnan(c->target_d) && !strcmp(c->preset, "hex")) ev_usage_error(prog, "--target-d needs a disordered protocol, not --preset hex");
-    if (isnan(c->target_d) && c->max_quads >= 0) ev_usage_error(prog, "--max-quads needs --target-d");
-    if (c->quench_quads_limit >= 0 && c->quench_quads_limit < c->max_quads)
-        ev_usage_error(prog, "--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->quench_quads_limit, c->max_quads);
-    if (c->quench_quads_limit >= 0 && c->max_quads < 0) ev_usage_error(prog, "--quench-quads-limit needs --max-quads");
-    if (isnan(c->target_d) && c->min_side > 0) ev_usage_error(prog, "--min-side needs --target-d");
-    if (isnan(c->target_d) && c->keep_closest) ev_usage_error(prog, "--keep-closest needs --target-d");
-    if (!isnan(c->target_d) && c->checkpoint) ev_usage_error(prog, "--target-d cannot be combined with --checkpoint");
+    if (!isnan(c->target.d) && !strcmp(c->preset, "hex")) ev_usage_error(prog, "--target-d needs a disordered protocol, not --preset hex");
+    if (isnan(c->target.d) && c->target.max_quads >= 0) ev_usage_error(prog, "--max-quads needs --target-d");
+    if (c->target.quench_quads_limit >= 0 && c->target.quench_quads_limit < c->target.max_quads)
+        ev_usage_error(prog, "--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->target.quench_quads_limit, c->target.max_quads);
+    if (c->target.quench_quads_limit >= 0 && c->target.max_quads < 0) ev_usage_error(prog, "--quench-quads-limit needs --max-quads");
+    if (isnan(c->target.d) && c->target.min_side > 0) ev_usage_error(prog, "--min-side needs --target-d");
+    if (isnan(c->target.d) && c->keep_closest) ev_usage_error(prog, "--keep-closest needs --target-d");
+    if (!isnan(c->target.d) && c->checkpoint) ev_usage_error(prog, "--target-d cannot be combined with --checkpoint");
     if (!strcmp(c->preset, "hex") && c->checkpoint) ev_usage_error(prog, "--preset hex has nothing to checkpoint");
 }
 
@@ -239,7 +231,7 @@ static void effective_command(const config *c, ev_cmd *e)
     ev_cmd_long(e, "--ny", c->ny);
     ev_cmd_double(e, "--melt-time", p->melt_time);
     /* a --target-d search starts from the given rate, else from its own guess */
-    if (isnan(c->target_d) || c->set_rate) ev_cmd_double(e, "--quench-rate", p->quench_rate);
+    if (isnan(c->target.d) || c->set_rate) ev_cmd_double(e, "--quench-rate", p->quench_rate);
     ev_cmd_double(e, "--relax-time", p->relax_time);
     if (c->has_quench_seed) ev_cmd_long(e, "--quench-seed", (long)c->quench_seed);
     ev_cmd_double(e, "--kA", p->kA);
@@ -253,13 +245,13 @@ static void effective_command(const config *c, ev_cmd *e)
     ev_cmd_long(e, "--seed", (long)p->seed);
     ev_cmd_str(e, "--rng", ev_ou_rng_kind_name(p->rng));
     ev_cmd_double(e, "--history-interval", p->history_interval);
-    if (!isnan(c->target_d)) {
-        ev_cmd_double(e, "--target-d", c->target_d);
-        ev_cmd_double(e, "--d-tolerance", c->d_tol);
-        ev_cmd_long(e, "--target-max-attempts", c->target_max);
-        if (c->max_quads >= 0) ev_cmd_long(e, "--max-quads", c->max_quads);
-        if (c->quench_quads_limit >= 0) ev_cmd_long(e, "--quench-quads-limit", c->quench_quads_limit);
-        if (c->min_side > 0) ev_cmd_double(e, "--min-side", c->min_side);
+    if (!isnan(c->target.d)) {
+        ev_cmd_double(e, "--target-d", c->target.d);
+        ev_cmd_double(e, "--d-tolerance", c->target.tolerance);
+        ev_cmd_long(e, "--target-max-attempts", c->target.max_attempts);
+        if (c->target.max_quads >= 0) ev_cmd_long(e, "--max-quads", c->target.max_quads);
+        if (c->target.quench_quads_limit >= 0) ev_cmd_long(e, "--quench-quads-limit", c->target.quench_quads_limit);
+        if (c->target.min_side > 0) ev_cmd_double(e, "--min-side", c->target.min_side);
         if (c->keep_closest) ev_cmd_word(e, "--keep-closest");
     }
     ev_cmd_str(e, "-o", c->out);
@@ -299,52 +291,10 @@ static int check_output_dir(const char *path)
     return EV_OK;
 }
 
-typedef struct target_log {
-    size_t n;
-    double rate[10000], d[10000];
-    int64_t seed[10000];
-    int64_t quads[10000];        /* quadrilaterals of each attempt's sample */
-    int64_t quads_quench[10000]; /* ... at the end of its quench */
-    double min_side[10000];      /* shortest side of each attempt's sample (NaN: not relaxed) */
-    int reached;
-    size_t best; /* index of the attempt written */
-} target_log;
-
-static int write_params(hid_t f, const config *c)
-{
-    const ev_integrate_params *p = &c->par;
-    int st = ev_h5_attr_write_string(f, "preset", c->preset);
-    if (!st) st = ev_h5_attr_write_int(f, "nx", c->nx);
-    if (!st) st = ev_h5_attr_write_int(f, "ny", c->ny);
-    if (!st) st = ev_h5_attr_write_double(f, "kA", p->kA);
-    if (!st) st = ev_h5_attr_write_double(f, "P0", p->P0);
-    if (!st) st = ev_h5_attr_write_double(f, "tau", p->tau);
-    if (!st) st = ev_h5_attr_write_double(f, "sigma", p->sigma0);
-    if (!st) st = ev_h5_attr_write_double(f, "dt", p->dt);
-    if (!st) st = ev_h5_attr_write_double(f, "melt_time", p->melt_time);
-    if (!st) st = ev_h5_attr_write_double(f, "quench_rate", p->quench_rate);
-    if (!st) st = ev_h5_attr_write_double(f, "relax_time", p->relax_time);
-    if (!st) st = ev_h5_attr_write_double(f, "t1_threshold", p->t1_threshold);
-    if (!st) st = ev_h5_attr_write_double(f, "t1_length", p->t1_length);
-    if (!st) st = ev_h5_attr_write_double(f, "t1_new_edge_length", p->t1_length * p->t1_threshold);
-    if (!st) st = ev_h5_attr_write_string(f, "t1_tension", ev_integrate_t1_tension_name(p->t1_tension));
-    if (!st) st = ev_h5_attr_write_int(f, "seed", (int64_t)p->seed);
-    if (!st) st = ev_h5_attr_write_int(f, "quench_seed", c->has_quench_seed ? (int64_t)c->quench_seed : -1);
-    if (!st) st = ev_h5_attr_write_double(f, "history_interval", p->history_interval);
-    if (!st) st = ev_h5_attr_write_double(f, "target_d", c->target_d);
-    if (!st) st = ev_h5_attr_write_double(f, "d_tolerance", c->d_tol);
-    if (!st) st = ev_h5_attr_write_int(f, "target_max_attempts", c->target_max);
-    if (!st) st = ev_h5_attr_write_int(f, "target_max_quads", c->max_quads);
-    if (!st) st = ev_h5_attr_write_int(f, "target_quench_quads_limit", c->quench_quads_limit);
-    if (!st) st = ev_h5_attr_write_double(f, "target_min_side", c->min_side);
-    if (!st) st = ev_h5_attr_write_string(f, "rng", ev_ou_rng_kind_name(p->rng));
-    return st;
-}
-
 /* Write the result; command is the effective command, argc/argv the command
  * line as given; g may be NULL for the bare lattice t. */
 static int write_result(const config *c, const ev_cmd *command, int argc, char **argv, const ev_tissue *t,
-                        const ev_integrate *g, const target_log *tl)
+                        const ev_integrate *g, const ev_target_log *tl)
 {
     char producer[256];
     ev_cli_producer(prog, producer, sizeof producer);
@@ -364,7 +314,10 @@ static int write_result(const config *c, const ev_cmd *command, int argc, char *
     hid_t f = out->file;
     st = ev_tissue_write_file(f, w, producer, command->argc, command->argv);
     if (!st) st = ev_h5_write_command(f, "command_line", argc, argv);
-    if (!st) st = write_params(f, c);
+    ev_generate_desc desc = {.preset = c->preset, .nx = c->nx, .ny = c->ny, .par = &c->par,
+                             .has_quench_seed = c->has_quench_seed, .quench_seed = c->quench_seed,
+                             .target = &c->target};
+    if (!st) st = ev_generate_write_params(f, &desc);
     if (!st) st = ev_h5_attr_write_double(f, "d", ev_tissue_disorder(w));
     if (!st) st = ev_h5_attr_write_int(f, "n_cells", w->nc);
     if (!st && g) {
@@ -374,17 +327,7 @@ static int write_result(const config *c, const ev_cmd *command, int argc, char *
         if (!st) st = ev_h5_attr_write_double(f, "final_time", ev_integrate_time(g));
         if (!st) st = ev_integrate_write_history(f, g);
     }
-    if (!st && tl) {
-        hsize_t n = tl->n;
-        st = ev_h5_write_double(f, "target/quench_rate", 1, &n, tl->rate);
-        if (!st) st = ev_h5_write_int64(f, "target/quench_seed", 1, &n, tl->seed);
-        if (!st) st = ev_h5_write_double(f, "target/d", 1, &n, tl->d);
-        if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals", 1, &n, tl->quads);
-        if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals_quench", 1, &n, tl->quads_quench);
-        if (!st) st = ev_h5_write_double(f, "target/min_side", 1, &n, tl->min_side);
-        if (!st) st = ev_h5_attr_write_int(f, "target_attempts", (int64_t)tl->n);
-        if (!st) st = ev_h5_attr_write_int(f, "target_reached", tl->reached);
-    }
+    if (!st && tl) st = ev_target_write_log(f, tl);
     ev_tissue_free(w);
     if (st) {
         ev_h5out_abort(out);
@@ -549,122 +492,134 @@ static void summary(const config *c, const ev_tissue *t, const ev_integrate *g, 
                 ev_tissue_disorder(t), wall);
 }
 
-/* Initial guess of log10(r_q) for a target d (the paper's map, SM II):
- * linear in log10 r_q through (1/500, 0.213) and (1/10, 0.437). */
-static double guess_log_rate(double D)
+/* What the search's callbacks need of the run. */
+typedef struct search_ctx {
+    const config *c;
+    ev_progress *pr;
+    int argc;
+    char **argv;
+} search_ctx;
+
+static int search_run(void *vctx, ev_integrate *g, int64_t until, const char *label)
 {
-    double x0 = log10(1.0 / 500.0), x1 = log10(1.0 / 10.0);
-    return x0 + (D - 0.213) * (x1 - x0) / (0.437 - 0.213);
+    search_ctx *x = vctx;
+    return run(g, x->c, x->pr, x->argc, x->argv, until, label);
 }
 
-/* Append one attempt to the search record. */
-static void log_attempt(target_log *tl, double rate, int64_t seed, double d, int64_t quads, int64_t quads_quench,
-                        double min_side)
+/* One line on stderr per attempt (not with --quiet). */
+static void search_report(void *vctx, const ev_target_log *tl, size_t k, double D)
 {
-    tl->rate[tl->n] = rate;
-    tl->seed[tl->n] = seed;
-    tl->d[tl->n] = d;
-    tl->quads[tl->n] = quads;
-    tl->quads_quench[tl->n] = quads_quench;
-    tl->min_side[tl->n] = min_side;
-    tl->n++;
+    search_ctx *x = vctx;
+    if (x->c->quiet) return;
+    const char *nl = x->pr->enabled ? "\n" : "";
+    if (isnan(tl->d[k]))
+        fprintf(stderr, "%s%s: target d = %.4f: try %zu quench rate %.6g: %lld quadrilaterals after the quench, not relaxed\n",
+                nl, prog, D, k + 1, tl->rate[k], (long long)tl->quads_quench[k]);
+    else
+        fprintf(stderr, "%s%s: target d = %.4f: try %zu quench rate %.6g -> d = %.4f, quadrilaterals: %lld (%lld after the quench), shortest side %.4g\n",
+                nl, prog, D, k + 1, tl->rate[k], tl->d[k], (long long)tl->quads[k], (long long)tl->quads_quench[k],
+                tl->min_side[k]);
 }
 
-static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int argc, char **argv,
-                      ev_integrate **best_out, target_log *tl)
+/* A resume: the checkpoint's command line defines the run, c (parsed from
+ * the resume's own command line) gives -o, --checkpoint, --progress, --quiet.
+ * Parses the stored command line into cli and c, loads *g. Returns
+ * EV_EXIT_OK or the exit code of a bad checkpoint. */
+static int load_resume(ev_cli *cli, config *c, ev_integrate **g, char ***run_argv, char **argbuf)
 {
-    int st = run(g, c, pr, argc, argv, g->quench_start, "");
-    if (st) return st;
-    const double D = c->target_d, xmax = 1.0, xmin = -5.0;
-    double x = c->set_rate ? (isinf(c->par.quench_rate) ? INFINITY : log10(c->par.quench_rate)) : guess_log_rate(D);
-    if (x > xmax) x = INFINITY;
-    if (x < xmin) x = xmin;
+    if (c->not_with_resume)
+        ev_usage_error(prog, "%s cannot be combined with --resume (the checkpoint holds every parameter)",
+                       c->not_with_resume);
+    const config rc = *c;
+    int run_argc = 0;
+    if (read_checkpoint(rc.resume, g, &run_argc, run_argv, argbuf)) {
+        ev_report_error(prog);
+        return EV_EXIT_INPUT;
+    }
+    ev_cli_free(cli);
+    ev_usage_error_stored(rc.resume);
+    parse(cli, run_argc, *run_argv, c);
+    finish_run(c);
+    ev_usage_error_stored(NULL);
+    if (rc.out) c->out = rc.out;
+    if (rc.checkpoint) c->checkpoint = rc.checkpoint;
+    c->progress = rc.progress;
+    c->quiet = rc.quiet;
+    if (!isnan(c->target.d)) {
+        fprintf(stderr, "%s: %s: checkpoint of a --target-d run cannot be resumed\n", prog, rc.resume);
+        return EV_EXIT_INPUT;
+    }
+    return EV_EXIT_OK;
+}
+
+/* The --target-d search from g and its outcome: the sample written (exit 0),
+ * or a miss without --keep-closest (exit 3, no file). */
+static int run_target(const config *c, const ev_cli *cli, const ev_cmd *eff, ev_integrate *g, ev_progress *pr,
+                      double w0)
+{
+    static ev_target_log tl;
     ev_integrate *best = NULL;
-    double best_err = INFINITY;
-    for (long k = 0; k < c->target_max; k++) {
-        ev_integrate *trial = ev_integrate_copy(g);
-        if (!trial) {
-            st = EV_ENOMEM;
-            break;
-        }
-        double rate = isinf(x) ? INFINITY : pow(10.0, x);
-        unsigned long qs = (unsigned long)((c->par.seed + 1000003UL * (unsigned long)k) & 0xffffffffUL);
-        int reseed = k > 0 || c->has_quench_seed;
-        if (k == 0 && c->has_quench_seed) qs = c->quench_seed;
-        if ((st = ev_integrate_set_quench(trial, rate, reseed, qs))) {
-            ev_integrate_free(trial);
-            break;
-        }
-        char label[48];
-        snprintf(label, sizeof label, "try %ld ", k + 1);
-        /* to the end of the quench (same trajectory as one run), then the relaxation */
-        int64_t quench_end = trial->quench_start + trial->n_quench;
-        if ((st = run(trial, c, pr, argc, argv, quench_end, label))) {
-            ev_integrate_free(trial);
-            break;
-        }
-        int quads_quench = ev_tissue_count_sided(trial->t, 4);
-        if (c->quench_quads_limit >= 0 && quads_quench > c->quench_quads_limit) {
-            /* not relaxed: recorded with d = NaN and -1 quadrilaterals; the rate stays */
-            log_attempt(tl, rate, reseed ? (int64_t)qs : -1, NAN, -1, quads_quench, NAN);
-            if (!c->quiet)
-                fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g: %d quadrilaterals after the quench, not relaxed\n",
-                        pr->enabled ? "\n" : "", prog, D, k + 1, rate, quads_quench);
-            ev_integrate_free(trial);
-            continue;
-        }
-        if ((st = run(trial, c, pr, argc, argv, -1, label)) || (st = ev_integrate_finish(trial))) {
-            ev_integrate_free(trial);
-            break;
-        }
-        double d = ev_tissue_disorder(trial->t);
-        int quads = ev_tissue_count_sided(trial->t, 4);
-        double lmin = ev_tissue_min_side(trial->t);
-        log_attempt(tl, rate, reseed ? (int64_t)qs : -1, d, quads, quads_quench, lmin);
-        if (!c->quiet)
-            fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f, quadrilaterals: %d (%d after the quench), shortest side %.4g\n",
-                    pr->enabled ? "\n" : "", prog, D, k + 1, rate, d, quads, quads_quench, lmin);
-        /* an attempt with too many quadrilaterals or too short a side ranks behind every one within the limits */
-        int limits_ok = (c->max_quads < 0 || quads <= c->max_quads) && lmin >= c->min_side;
-        double err = fabs(d - D) + (limits_ok ? 0.0 : 2.0);
-        if (err < best_err) {
-            ev_integrate_free(best);
-            best = trial;
-            best_err = err;
-            tl->best = tl->n - 1;
-        } else {
-            ev_integrate_free(trial);
-        }
-        if (limits_ok && err <= c->d_tol) {
-            tl->reached = 1;
-            break;
-        }
-        /* Next rate: secant between the closest attempts on either side, else a half-decade step. */
-        double lo_x = NAN, lo_d = -INFINITY, hi_x = NAN, hi_d = INFINITY;
-        for (size_t i = 0; i < tl->n; i++) {
-            double xi = isinf(tl->rate[i]) ? xmax + 0.5 : log10(tl->rate[i]);
-            if (tl->d[i] < D && tl->d[i] > lo_d) { lo_d = tl->d[i]; lo_x = xi; }
-            if (tl->d[i] > D && tl->d[i] < hi_d) { hi_d = tl->d[i]; hi_x = xi; }
-        }
-        double xc = isinf(x) ? xmax + 0.5 : x;
-        if (!isnan(lo_x) && !isnan(hi_x)) {
-            xc = lo_x + (D - lo_d) * (hi_x - lo_x) / (hi_d - lo_d);
-        } else if (!isnan(lo_x)) {
-            xc = lo_x + 0.5; /* too ordered: quench faster */
-        } else {
-            xc = hi_x - 0.5; /* too disordered: quench slower */
-        }
-        x = xc > xmax ? INFINITY : (xc < xmin ? xmin : xc);
-    }
+    search_ctx sx = {c, pr, cli->argc, cli->argv};
+    ev_target_params tp = c->target;
+    tp.first_rate = c->set_rate ? c->par.quench_rate : NAN;
+    tp.has_quench_seed = c->has_quench_seed;
+    tp.quench_seed = c->quench_seed;
+    int st = ev_target_search(g, &tp, search_run, search_report, &sx, &tl, &best);
+    ev_progress_end(pr);
+    if (st == EV_EINTR) return exit_for_signal();
     if (st) {
-        ev_integrate_free(best);
-        return st;
+        ev_report_error(prog);
+        return EV_EXIT_INPUT;
     }
-    if (!best)
-        return ev_error_set(EV_ENOCONV, "target d = %.4f: all %zu attempts had more than %ld quadrilaterals after the quench (none relaxed)",
-                            D, tl->n, c->quench_quads_limit);
-    *best_out = best;
-    return EV_OK;
+    int code = EV_EXIT_OK;
+    if (!tl.reached) {
+        char quads[64] = "", side[64] = "";
+        if (c->target.max_quads >= 0)
+            snprintf(quads, sizeof quads, " with at most %ld quadrilaterals", c->target.max_quads);
+        if (c->target.min_side > 0)
+            snprintf(side, sizeof side, "%s sides >= %g", quads[0] ? " and" : " with", c->target.min_side);
+        fprintf(stderr, "%s: %starget d = %.4f%s%s not reached within %ld attempts; %s (d = %.4f, %d quadrilaterals, shortest side %.4g)%s\n",
+                prog, c->keep_closest ? "warning: " : "", c->target.d, quads, side, c->target.max_attempts,
+                c->keep_closest ? "wrote the closest sample" : "no output written; the closest sample had",
+                ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4), ev_tissue_min_side(best->t),
+                c->keep_closest ? " (target_reached = 0)" : "; --keep-closest writes it");
+        if (!c->keep_closest) code = EV_EXIT_TARGET;
+    }
+    if (code == EV_EXIT_OK) {
+        /* the root attributes describe the sample written */
+        config cw = *c;
+        cw.par.quench_rate = best->par.quench_rate;
+        cw.has_quench_seed = tl.seed[tl.best] >= 0;
+        cw.quench_seed = (unsigned long)(tl.seed[tl.best] >= 0 ? tl.seed[tl.best] : 0);
+        if (write_result(&cw, eff, cli->argc, cli->argv, best->t, best, &tl)) {
+            ev_report_error(prog);
+            code = EV_EXIT_INPUT;
+        } else {
+            summary(c, best->t, best, ev_wall_time() - w0);
+        }
+    }
+    ev_integrate_free(best);
+    return code;
+}
+
+/* The plain protocol from g: melt, (reseed), quench, relax; write. */
+static int run_plain(const config *c, const ev_cli *cli, const ev_cmd *eff, ev_integrate *g, ev_progress *pr,
+                     double w0)
+{
+    int st = EV_OK;
+    if (c->has_quench_seed && g->step <= g->quench_start) {
+        st = run(g, c, pr, cli->argc, cli->argv, g->quench_start, "");
+        if (!st) ev_ou_seed(g->ou, c->quench_seed);
+    }
+    if (!st) st = run(g, c, pr, cli->argc, cli->argv, -1, "");
+    ev_progress_end(pr);
+    if (st == EV_EINTR) return exit_for_signal();
+    if (st || ev_integrate_finish(g) || write_result(c, eff, cli->argc, cli->argv, g->t, g, NULL)) {
+        ev_report_error(prog);
+        return EV_EXIT_INPUT;
+    }
+    summary(c, g->t, g, ev_wall_time() - w0);
+    return EV_EXIT_OK;
 }
 
 int main(int argc, char **argv)
@@ -683,42 +638,14 @@ int main(int argc, char **argv)
     int code = EV_EXIT_OK;
 
     parse(&cli, argc, argv, &c);
-    if (c.resume) {
-        /* A resume: the checkpoint's command line defines the run. */
-        if (c.not_with_resume)
-            ev_usage_error(prog, "%s cannot be combined with --resume (the checkpoint holds every parameter)",
-                           c.not_with_resume);
-        const config rc = c;
-        int run_argc = 0;
-        if (read_checkpoint(rc.resume, &g, &run_argc, &run_argv, &argbuf)) {
-            ev_report_error(prog);
-            return EV_EXIT_INPUT;
-        }
-        ev_cli_free(&cli);
-        ev_usage_error_stored(rc.resume);
-        parse(&cli, run_argc, run_argv, &c);
-        finish_run(&c);
-        ev_usage_error_stored(NULL);
-        if (rc.out) c.out = rc.out;
-        if (rc.checkpoint) c.checkpoint = rc.checkpoint;
-        c.progress = rc.progress;
-        c.quiet = rc.quiet;
-        if (!isnan(c.target_d)) {
-            fprintf(stderr, "%s: %s: checkpoint of a --target-d run cannot be resumed\n", prog, rc.resume);
-            code = EV_EXIT_INPUT;
-            goto done;
-        }
-    } else {
-        finish_run(&c);
-    }
+    if (c.resume) code = load_resume(&cli, &c, &g, &run_argv, &argbuf);
+    else finish_run(&c);
+    if (code != EV_EXIT_OK) goto done;
+    /* cli.argv, the command line as given: checkpoints store it, files keep it as command_line */
     cli.output = c.out;
     ev_cli_check_output(&cli);
     effective_command(&c, &eff);
-    if (ev_cmd_check(&eff)) goto fail;
-    /* the command line as given: checkpoints store it, files keep it as command_line */
-    const int run_argc = cli.argc;
-    char **const cmd_argv = cli.argv;
-    if (check_output_dir(c.out)) goto fail;
+    if (ev_cmd_check(&eff) || check_output_dir(c.out)) goto fail;
     install_signals();
     double w0 = ev_wall_time();
     ev_progress pr;
@@ -726,7 +653,7 @@ int main(int argc, char **argv)
 
     if (!strcmp(c.preset, "hex")) {
         if (!(lattice = ev_tissue_hex_lattice(c.nx, c.ny))) goto fail;
-        if (write_result(&c, &eff, run_argc, cmd_argv, lattice, NULL, NULL)) goto fail;
+        if (write_result(&c, &eff, cli.argc, cli.argv, lattice, NULL, NULL)) goto fail;
         summary(&c, lattice, NULL, ev_wall_time() - w0);
         goto done;
     }
@@ -734,60 +661,7 @@ int main(int argc, char **argv)
         if (!(lattice = ev_tissue_hex_lattice(c.nx, c.ny))) goto fail;
         if (!(g = ev_integrate_alloc(lattice, &c.par))) goto fail;
     }
-    if (!isnan(c.target_d)) {
-        static target_log tl;
-        ev_integrate *best = NULL;
-        int st = run_target(&c, g, &pr, run_argc, cmd_argv, &best, &tl);
-        ev_progress_end(&pr);
-        if (st == EV_EINTR) {
-            code = exit_for_signal();
-            goto done;
-        }
-        if (st) goto fail;
-        if (!tl.reached) {
-            char quads[64] = "", side[64] = "";
-            if (c.max_quads >= 0)
-                snprintf(quads, sizeof quads, " with at most %ld quadrilaterals", c.max_quads);
-            if (c.min_side > 0) snprintf(side, sizeof side, "%s sides >= %g", quads[0] ? " and" : " with", c.min_side);
-            fprintf(stderr, "%s: %starget d = %.4f%s%s not reached within %ld attempts; %s (d = %.4f, %d quadrilaterals, shortest side %.4g)%s\n",
-                    prog, c.keep_closest ? "warning: " : "", c.target_d, quads, side, c.target_max,
-                    c.keep_closest ? "wrote the closest sample" : "no output written; the closest sample had",
-                    ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4), ev_tissue_min_side(best->t),
-                    c.keep_closest ? " (target_reached = 0)" : "; --keep-closest writes it");
-            if (!c.keep_closest) {
-                ev_integrate_free(best);
-                code = EV_EXIT_TARGET;
-                goto done;
-            }
-        }
-        /* the root attributes describe the sample written */
-        config cw = c;
-        cw.par.quench_rate = best->par.quench_rate;
-        cw.has_quench_seed = tl.seed[tl.best] >= 0;
-        cw.quench_seed = (unsigned long)(tl.seed[tl.best] >= 0 ? tl.seed[tl.best] : 0);
-        if (write_result(&cw, &eff, run_argc, cmd_argv, best->t, best, &tl)) {
-            ev_integrate_free(best);
-            goto fail;
-        }
-        summary(&c, best->t, best, ev_wall_time() - w0);
-        ev_integrate_free(best);
-        goto done;
-    }
-    /* plain protocol: melt, (reseed), quench, relax */
-    int st = EV_OK;
-    if (c.has_quench_seed && g->step <= g->quench_start) {
-        st = run(g, &c, &pr, run_argc, cmd_argv, g->quench_start, "");
-        if (!st) ev_ou_seed(g->ou, c.quench_seed);
-    }
-    if (!st) st = run(g, &c, &pr, run_argc, cmd_argv, -1, "");
-    ev_progress_end(&pr);
-    if (st == EV_EINTR) {
-        code = exit_for_signal();
-        goto done;
-    }
-    if (st || ev_integrate_finish(g)) goto fail;
-    if (write_result(&c, &eff, run_argc, cmd_argv, g->t, g, NULL)) goto fail;
-    summary(&c, g->t, g, ev_wall_time() - w0);
+    code = !isnan(c.target.d) ? run_target(&c, &cli, &eff, g, &pr, w0) : run_plain(&c, &cli, &eff, g, &pr, w0);
     goto done;
 fail:
     ev_report_error(prog);

@@ -347,8 +347,10 @@ static void effective_command(const args *g, const ev_relax_params *rp, const ch
     if (g->nsweeps == 0) {
         ev_cmd_double(e, "--xi", g->xi);
     } else {
-        char r[96];
-        snprintf(r, sizeof r, "%.17g:%.17g:%ld", g->a, g->b, g->nsweep);
+        char r[3 * EV_CMD_DOUBLE_LEN], ra[EV_CMD_DOUBLE_LEN], rb[EV_CMD_DOUBLE_LEN];
+        ev_cmd_format_double(ra, g->a);
+        ev_cmd_format_double(rb, g->b);
+        snprintf(r, sizeof r, "%s:%s:%ld", ra, rb, g->nsweep);
         ev_cmd_str(e, g->sweep_opt, r);
         if (g->control == EV_CONTROL_GAMMA) ev_cmd_double(e, "--xi", g->xi);
     }

@@ -258,15 +258,20 @@ void ev_cmd_str(ev_cmd *c, const char *opt, const char *v)
     ev_cmd_word(c, v);
 }
 
-void ev_cmd_double(ev_cmd *c, const char *opt, double v)
+void ev_cmd_format_double(char buf[EV_CMD_DOUBLE_LEN], double v)
 {
-    char b[40];
-    if (isinf(v)) snprintf(b, sizeof b, "%s", v > 0 ? "inf" : "-inf");
+    if (isinf(v)) snprintf(buf, EV_CMD_DOUBLE_LEN, "%s", v > 0 ? "inf" : "-inf");
     else /* the shortest %g that reads back as v */
         for (int prec = 15; prec <= 17; prec++) {
-            snprintf(b, sizeof b, "%.*g", prec, v);
-            if (strtod(b, NULL) == v) break;
+            snprintf(buf, EV_CMD_DOUBLE_LEN, "%.*g", prec, v);
+            if (strtod(buf, NULL) == v) break;
         }
+}
+
+void ev_cmd_double(ev_cmd *c, const char *opt, double v)
+{
+    char b[EV_CMD_DOUBLE_LEN];
+    ev_cmd_format_double(b, v);
     ev_cmd_str(c, opt, b);
 }
 

@@ -117,6 +117,9 @@ void ev_cmd_init(ev_cmd *c);
 void ev_cmd_word(ev_cmd *c, const char *w);
 void ev_cmd_str(ev_cmd *c, const char *opt, const char *v);
 void ev_cmd_double(ev_cmd *c, const char *opt, double v);
+/* That shortest %g of v (or inf, -inf) into buf. */
+enum { EV_CMD_DOUBLE_LEN = 40 };
+void ev_cmd_format_double(char buf[EV_CMD_DOUBLE_LEN], double v);
 void ev_cmd_long(ev_cmd *c, const char *opt, long v);
 /* EV_OK, or EV_ENOMEM (ev_error_set) when an append failed. */
 int ev_cmd_check(const ev_cmd *c);

@@ -1,5 +1,5 @@
 # tests for generator
-foreach name : ['test_ape_grad', 'test_t1', 'test_ou', 'test_integrate']
+foreach name : ['test_ape_grad', 'test_t1', 'test_ou', 'test_integrate', 'test_target']
   test(name, executable(name, name + '.c', dependencies : epivae_dep),
        env : test_env, suite : 'generator', timeout : 120)
 endforeach

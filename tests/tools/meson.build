@@ -6,3 +6,8 @@ test('xdmf', find_program('sh'),
 # terminal, --progress) for the three tools, printed with yes/no per cell; fails on any no.
 test('cli_table', find_program('/usr/bin/python3'), args : [files('test_cli_table.py'), meson.project_build_root()],
   depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'tools', timeout : 300)
+# The command attribute is the effective command: each tool's stored command, run again, gives the same
+# datasets; a missed --target-d exits 3 without a file, --keep-closest writes it.
+test('command_reproduces', find_program('/usr/bin/python3'),
+  args : [files('test_command.py'), meson.project_build_root()],
+  depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'tools', timeout : 300)
