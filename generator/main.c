@@ -86,7 +86,7 @@ typedef struct config {
     int keep_closest;        /* --target-d missed: write the closest sample (exit 0) */
     /* which options were given explicitly */
     int set_rate;
-    const char *not_with_resume; /* the first option given that a --resume does not take */
+    char not_with_resume[64]; /* the first option given that a --resume does not take ("": none) */
 } config;
 
 enum {
@@ -125,7 +125,8 @@ static void apply_preset(config *c, const char *name)
 static void on_option(void *ctx, int id, const char *a, const char *val)
 {
     config *c = ctx;
-    if (id != O_CK && id != O_RESUME && !c->not_with_resume) c->not_with_resume = a;
+    if (id != O_CK && id != O_RESUME && !c->not_with_resume[0])
+        snprintf(c->not_with_resume, sizeof c->not_with_resume, "%s", a);
     switch (id) {
     case O_PRESET: c->preset = val; break;
     case O_NX: c->nx = (int)ev_opt_long(prog, a, val, 2, 4096); break;
@@ -527,7 +528,7 @@ static void search_report(void *vctx, const ev_target_log *tl, size_t k, double 
  * EV_EXIT_OK or the exit code of a bad checkpoint. */
 static int load_resume(ev_cli *cli, config *c, ev_integrate **g, char ***run_argv, char **argbuf)
 {
-    if (c->not_with_resume)
+    if (c->not_with_resume[0])
         ev_usage_error(prog, "%s cannot be combined with --resume (the checkpoint holds every parameter)",
                        c->not_with_resume);
     const config rc = *c;

@@ -72,8 +72,9 @@ typedef struct ev_cli {
     char **argv;                 /* argc + 1 pointers into argv's strings, malloc'ed; ev_cli_free */
 } ev_cli;
 
-/* Handler of a tool option: opt is "--name" (for messages), arg its value
- * (NULL for an option without one). Errors: ev_usage_error. */
+/* Handler of a tool option: opt is "--name" (for messages; valid only during
+ * the call), arg its value (NULL for an option without one; points into
+ * argv). Errors: ev_usage_error. */
 typedef void (*ev_cli_handler)(void *ctx, int id, const char *opt, const char *arg);
 
 /* Parse argv[1..argc) with the tool options opts plus the common ones:
