@@ -14,7 +14,8 @@
 #include <unistd.h>
 
 static const char *prog = "epivae-generate";
-#define PRODUCER "epivae-generate " EV_VERSION
+
+enum { EV_EXIT_TARGET = 3 }; /* --target-d missed its tolerance (no output unless --keep-closest) */
 
 static const char usage_text[] =
     "Usage: epivae-generate [OPTIONS] -o FILE|-\n"
@@ -44,7 +45,9 @@ static const char usage_text[] =
     "                       the four cells, new length (default: counts only)\n"
     "Target disorder:\n"
     "  --target-d D         melt once, then vary quench rate and quench seed until\n"
-    "                       |d - D| <= tolerance (exit 3 with the closest sample if not)\n"
+    "                       |d - D| <= tolerance; if not reached: exit 3, no output\n"
+    "  --keep-closest       with --target-d: if not reached, write the closest sample\n"
+    "                       (target_reached = 0), warn, and exit 0\n"
     "  --d-tolerance TOL    (0.005)   --target-max-attempts N (30)\n"
     "  --max-quads N        with --target-d: accept only samples with at most N\n"
     "                       quadrilaterals (default: any number)\n"
@@ -62,9 +65,13 @@ static const char usage_text[] =
     "  --checkpoint FILE    write the full state to FILE every --checkpoint-interval\n"
     "                       time units (50) and on SIGINT/SIGTERM (then exit 130/143)\n"
     "  --resume FILE        continue a checkpointed run; ends with the same output\n"
-    "  -o FILE|-            output file, - for standard output (required)\n"
+    "  -o, --output FILE|-  output file, - for standard output (required; refused\n"
+    "                       when standard output is a terminal)\n"
     "  --progress, --quiet  force / silence progress and summary on stderr\n"
-    "  --help, --version\n";
+    "  -h, --help, --version\n"
+    "Long options take --opt=value or --opt value and any unique prefix; -- ends the options.\n";
+
+static void usage(FILE *f) { fputs(usage_text, f); }
 
 /* ---- configuration ---- */
 
@@ -74,63 +81,39 @@ typedef struct config {
     ev_integrate_params par;
     int has_quench_seed;
     unsigned long quench_seed;
-    double target_d, d_tol;
-    long target_max;
-    long max_quads; /* accepted quadrilaterals with --target-d (-1: any) */
-    long quench_quads_limit; /* attempts with more after their quench are not relaxed (-1: none) */
-    double min_side;         /* accepted shortest side with --target-d (0: any) */
+    ev_target_params target; /* --target-d and its limits (target.d NAN: no search) */
     const char *out, *checkpoint, *resume;
     double ck_interval;
     int progress, quiet;
     int t1_log; /* --t1-log: write /t1_events */
+    int keep_closest;        /* --target-d missed: write the closest sample (exit 0) */
     /* which options were given explicitly */
     int set_rate;
+    char not_with_resume[64]; /* the first option given that a --resume does not take ("": none) */
 } config;
 
-/* Argument errors: usage error (exit 2), or, when re-parsing the command line
- * stored in a checkpoint, a bad-input error (exit 1). */
-static const char *reparse_file;
+enum {
+    O_PRESET = 256, O_NX, O_NY, O_QRATE, O_MELT, O_RELAX, O_SIGMA, O_TAU, O_KA, O_P0, O_DT, O_T1TH, O_T1LEN,
+    O_T1TEN, O_SEED, O_TARGET, O_DTOL, O_TMAX, O_MAXQ, O_QQLIM, O_MINSIDE, O_CK, O_CKINT, O_RESUME, O_HIST,
+    O_QSEED, O_RNG, O_KEEP, O_T1LOG
+};
 
-static void bad(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
-static void bad(const char *fmt, ...)
-{
-    char msg[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    if (reparse_file) {
-        fprintf(stderr, "%s: %s: stored command line is invalid: %s\n", prog, reparse_file, msg);
-        exit(EV_EXIT_INPUT);
-    }
-    ev_usage_error(prog, "%s", msg);
-}
-
-static double num(const char *opt, const char *s)
-{
-    double v;
-    if (ev_parse_double(s, &v)) bad("%s needs a finite number, got '%s'", opt, s);
-    return v;
-}
-static double positive(const char *opt, const char *s)
-{
-    double v = num(opt, s);
-    if (!(v > 0)) bad("%s must be positive, got '%s'", opt, s);
-    return v;
-}
-static double nonneg(const char *opt, const char *s)
-{
-    double v = num(opt, s);
-    if (!(v >= 0)) bad("%s must not be negative, got '%s'", opt, s);
-    return v;
-}
-static long integer(const char *opt, const char *s, long lo, long hi)
-{
-    long v;
-    if (ev_parse_long(s, &v)) bad("%s needs an integer, got '%s'", opt, s);
-    if (v < lo || v > hi) bad("%s must lie in [%ld, %ld], got %ld", opt, lo, hi, v);
-    return v;
-}
+static const ev_cli_opt opts[] = {
+    {"preset", 1, O_PRESET},          {"nx", 1, O_NX},
+    {"ny", 1, O_NY},                  {"quench-rate", 1, O_QRATE},
+    {"melt-time", 1, O_MELT},         {"relax-time", 1, O_RELAX},
+    {"sigma", 1, O_SIGMA},            {"tau", 1, O_TAU},
+    {"kA", 1, O_KA},                  {"P0", 1, O_P0},
+    {"dt", 1, O_DT},                  {"t1-threshold", 1, O_T1TH},
+    {"t1-length", 1, O_T1LEN},        {"t1-tension", 1, O_T1TEN},
+    {"seed", 1, O_SEED},              {"target-d", 1, O_TARGET},
+    {"d-tolerance", 1, O_DTOL},       {"target-max-attempts", 1, O_TMAX},
+    {"max-quads", 1, O_MAXQ},         {"quench-quads-limit", 1, O_QQLIM},
+    {"min-side", 1, O_MINSIDE},       {"checkpoint", 1, O_CK},
+    {"checkpoint-interval", 1, O_CKINT}, {"resume", 1, O_RESUME},
+    {"history-interval", 1, O_HIST},  {"quench-seed", 1, O_QSEED},
+    {"rng", 1, O_RNG},                {"keep-closest", 0, O_KEEP},
+    {"t1-log", 0, O_T1LOG},           {NULL, 0, 0}};
 
 static void apply_preset(config *c, const char *name)
 {
@@ -138,95 +121,63 @@ static void apply_preset(config *c, const char *name)
     else if (strcmp(name, "d0.493") == 0) c->par.quench_rate = INFINITY;
     else if (strcmp(name, "d0.437") == 0) c->par.quench_rate = 1.0 / 10.0;
     else if (strcmp(name, "d0.213") == 0) c->par.quench_rate = 1.0 / 500.0;
-    else bad("unknown preset '%s' (hex, d0.493, d0.437, d0.213)", name);
+    else ev_usage_error(prog, "unknown preset '%s' (hex, d0.493, d0.437, d0.213)", name);
 }
 
-/* Parse argv into c. resume_mode: only the options a resume accepts. */
-static void parse(int argc, char **argv, config *c, int resume_only)
+/* One option into c (ev_cli_handler). */
+static void on_option(void *ctx, int id, const char *a, const char *val)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        char optbuf[64];
-        const char *val = NULL;
-        const char *eq = strncmp(a, "--", 2) == 0 ? strchr(a, '=') : NULL;
-        if (eq && (size_t)(eq - a) < sizeof optbuf) {
-            memcpy(optbuf, a, (size_t)(eq - a));
-            optbuf[eq - a] = '\0';
-            val = eq + 1;
-            a = optbuf;
-        }
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(usage_text, stdout);
-            exit(0);
-        }
-        if (strcmp(a, "--version") == 0) {
-            printf("%s\n", PRODUCER);
-            exit(0);
-        }
-        if (strcmp(a, "--progress") == 0) { c->progress = 1; continue; }
-        if (strcmp(a, "--quiet") == 0) { c->quiet = 1; continue; }
-        if (strcmp(a, "--t1-log") == 0) {
-            if (resume_only) bad("--t1-log cannot be combined with --resume (the checkpoint holds every parameter)");
-            c->t1_log = 1;
-            continue;
-        }
-        static const char *const with_value[] = {
-            "--preset", "--nx", "--ny", "--quench-rate", "--melt-time", "--relax-time", "--sigma", "--tau",
-            "--kA", "--P0", "--dt", "--t1-threshold", "--t1-length", "--t1-tension", "--seed", "-o",
-            "--target-d", "--d-tolerance", "--target-max-attempts", "--max-quads", "--quench-quads-limit", "--min-side",
-            "--checkpoint", "--checkpoint-interval",
-            "--resume", "--history-interval", "--quench-seed", "--rng", NULL};
-        int known = 0;
-        for (int k = 0; with_value[k]; k++)
-            if (strcmp(a, with_value[k]) == 0) known = 1;
-        if (!known) bad("unknown option '%s'", argv[i]);
-        if (!val) {
-            if (i + 1 >= argc) bad("%s needs a value", a);
-            val = argv[++i];
-        }
-        if (resume_only && strcmp(a, "-o") && strcmp(a, "--checkpoint") && strcmp(a, "--resume"))
-            bad("%s cannot be combined with --resume (the checkpoint holds every parameter)", a);
-        if (!strcmp(a, "--preset")) c->preset = val;
-        else if (!strcmp(a, "--nx")) c->nx = (int)integer(a, val, 2, 4096);
-        else if (!strcmp(a, "--ny")) {
-            c->ny = (int)integer(a, val, 2, 4096);
-            if (c->ny % 2) bad("--ny must be even, got %d", c->ny);
-        } else if (!strcmp(a, "--quench-rate")) {
-            c->set_rate = 1;
-            c->par.quench_rate = !strcmp(val, "inf") ? INFINITY : positive(a, val);
-        } else if (!strcmp(a, "--melt-time")) c->par.melt_time = nonneg(a, val);
-        else if (!strcmp(a, "--relax-time")) c->par.relax_time = nonneg(a, val);
-        else if (!strcmp(a, "--sigma")) c->par.sigma0 = nonneg(a, val);
-        else if (!strcmp(a, "--tau")) c->par.tau = positive(a, val);
-        else if (!strcmp(a, "--kA")) c->par.kA = nonneg(a, val);
-        else if (!strcmp(a, "--P0")) c->par.P0 = num(a, val);
-        else if (!strcmp(a, "--dt")) c->par.dt = positive(a, val);
-        else if (!strcmp(a, "--t1-threshold")) c->par.t1_threshold = positive(a, val);
-        else if (!strcmp(a, "--t1-length")) c->par.t1_length = positive(a, val);
-        else if (!strcmp(a, "--t1-tension")) {
-            c->par.t1_tension = ev_integrate_t1_tension_parse(val);
-            if (c->par.t1_tension < 0) bad("--t1-tension must be zero, keep, redraw or negate, got '%s'", val);
-        } else if (!strcmp(a, "--seed")) c->par.seed = (unsigned long)integer(a, val, 0, 4294967295L);
-        else if (!strcmp(a, "--quench-seed")) {
-            c->has_quench_seed = 1;
-            c->quench_seed = (unsigned long)integer(a, val, 0, 4294967295L);
-        } else if (!strcmp(a, "-o")) c->out = val;
-        else if (!strcmp(a, "--target-d")) {
-            c->target_d = num(a, val);
-            if (!(c->target_d >= 0 && c->target_d <= 1)) bad("--target-d must lie in [0, 1], got '%s'", val);
-        } else if (!strcmp(a, "--d-tolerance")) c->d_tol = positive(a, val);
-        else if (!strcmp(a, "--target-max-attempts")) c->target_max = integer(a, val, 1, 10000);
-        else if (!strcmp(a, "--max-quads")) c->max_quads = integer(a, val, 0, 1000000000L);
-        else if (!strcmp(a, "--quench-quads-limit")) c->quench_quads_limit = integer(a, val, 0, 1000000000L);
-        else if (!strcmp(a, "--min-side")) c->min_side = positive(a, val);
-        else if (!strcmp(a, "--checkpoint")) c->checkpoint = val;
-        else if (!strcmp(a, "--checkpoint-interval")) c->ck_interval = positive(a, val);
-        else if (!strcmp(a, "--history-interval")) c->par.history_interval = positive(a, val);
-        else if (!strcmp(a, "--resume")) c->resume = val;
-        else if (!strcmp(a, "--rng")) {
-            c->par.rng = ev_ou_rng_parse(val);
-            if (c->par.rng < 0) bad("--rng must be xoshiro256ss-x8, xoshiro256ss or gsl-taus2, got '%s'", val);
-        }
+    config *c = ctx;
+    if (id != O_CK && id != O_RESUME && !c->not_with_resume[0])
+        snprintf(c->not_with_resume, sizeof c->not_with_resume, "%s", a);
+    switch (id) {
+    case O_PRESET: c->preset = val; break;
+    case O_NX: c->nx = (int)ev_opt_long(prog, a, val, 2, 4096); break;
+    case O_NY:
+        c->ny = (int)ev_opt_long(prog, a, val, 2, 4096);
+        if (c->ny % 2) ev_usage_error(prog, "--ny must be even, got %d", c->ny);
+        break;
+    case O_QRATE:
+        c->set_rate = 1;
+        c->par.quench_rate = !strcmp(val, "inf") ? INFINITY : ev_opt_positive(prog, a, val);
+        break;
+    case O_MELT: c->par.melt_time = ev_opt_nonnegative(prog, a, val); break;
+    case O_RELAX: c->par.relax_time = ev_opt_nonnegative(prog, a, val); break;
+    case O_SIGMA: c->par.sigma0 = ev_opt_nonnegative(prog, a, val); break;
+    case O_TAU: c->par.tau = ev_opt_positive(prog, a, val); break;
+    case O_KA: c->par.kA = ev_opt_nonnegative(prog, a, val); break;
+    case O_P0: c->par.P0 = ev_opt_double(prog, a, val); break;
+    case O_DT: c->par.dt = ev_opt_positive(prog, a, val); break;
+    case O_T1TH: c->par.t1_threshold = ev_opt_positive(prog, a, val); break;
+    case O_T1LEN: c->par.t1_length = ev_opt_positive(prog, a, val); break;
+    case O_T1TEN:
+        c->par.t1_tension = ev_integrate_t1_tension_parse(val);
+        if (c->par.t1_tension < 0) ev_usage_error(prog, "--t1-tension must be zero, keep, redraw or negate, got '%s'", val);
+        break;
+    case O_SEED: c->par.seed = (unsigned long)ev_opt_long(prog, a, val, 0, 4294967295L); break;
+    case O_QSEED:
+        c->has_quench_seed = 1;
+        c->quench_seed = (unsigned long)ev_opt_long(prog, a, val, 0, 4294967295L);
+        break;
+    case O_TARGET:
+        c->target.d = ev_opt_double(prog, a, val);
+        if (!(c->target.d >= 0 && c->target.d <= 1)) ev_usage_error(prog, "--target-d must lie in [0, 1], got '%s'", val);
+        break;
+    case O_DTOL: c->target.tolerance = ev_opt_positive(prog, a, val); break;
+    case O_TMAX: c->target.max_attempts = ev_opt_long(prog, a, val, 1, 10000); break;
+    case O_MAXQ: c->target.max_quads = ev_opt_long(prog, a, val, 0, 1000000000L); break;
+    case O_QQLIM: c->target.quench_quads_limit = ev_opt_long(prog, a, val, 0, 1000000000L); break;
+    case O_MINSIDE: c->target.min_side = ev_opt_positive(prog, a, val); break;
+    case O_KEEP: c->keep_closest = 1; break;
+    case O_T1LOG: c->t1_log = 1; break;
+    case O_CK: c->checkpoint = val; break;
+    case O_CKINT: c->ck_interval = ev_opt_positive(prog, a, val); break;
+    case O_HIST: c->par.history_interval = ev_opt_positive(prog, a, val); break;
+    case O_RESUME: c->resume = val; break;
+    case O_RNG:
+        c->par.rng = ev_ou_rng_parse(val);
+        if (c->par.rng < 0) ev_usage_error(prog, "--rng must be xoshiro256ss-x8, xoshiro256ss or gsl-taus2, got '%s'", val);
+        break;
     }
 }
 
@@ -236,35 +187,80 @@ static void config_default(config *c)
     ev_integrate_params_default(&c->par);
     c->preset = "none";
     c->nx = c->ny = 32;
-    c->target_d = NAN;
-    c->d_tol = 0.005;
-    c->target_max = 30;
-    c->max_quads = -1;
-    c->quench_quads_limit = -1;
+    ev_target_params_default(&c->target);
     c->ck_interval = 50.0;
 }
 
-/* Full parse of a run's command line: preset first, explicit options on top. */
-static void parse_run(int argc, char **argv, config *c)
+/* Parse a command line into c (defaults first) with cli; no operands. */
+static void parse(ev_cli *cli, int argc, char **argv, config *c)
 {
     config_default(c);
-    parse(argc, argv, c, 0);
+    int first = ev_cli_parse(cli, argc, argv, opts, on_option, c);
+    if (first < argc) ev_usage_error(prog, "unexpected argument '%s' (the generator reads no file)", argv[first]);
+    c->out = cli->output;
+    c->progress = cli->progress;
+    c->quiet = cli->quiet;
+}
+
+/* A run's parsed command line completed: the preset under the explicit
+ * options, and the combinations that make no run refused. */
+static void finish_run(config *c)
+{
     if (strcmp(c->preset, "none")) {
         double rate = c->par.quench_rate;
         apply_preset(c, c->preset);
         if (c->set_rate) c->par.quench_rate = rate;
     }
-    if (c->resume) bad("--resume takes only -o, --checkpoint, --progress, --quiet besides it");
-    if (!c->out) bad("no output given (-o FILE, or -o - for standard output)");
-    if (ev_integrate_params_check(&c->par)) bad("%s", ev_error_message());
-    if (!isnan(c->target_d) && !strcmp(c->preset, "hex")) bad("--target-d needs a disordered protocol, not --preset hex");
-    if (isnan(c->target_d) && c->max_quads >= 0) bad("--max-quads needs --target-d");
-    if (c->quench_quads_limit >= 0 && c->quench_quads_limit < c->max_quads)
-        bad("--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->quench_quads_limit, c->max_quads);
-    if (c->quench_quads_limit >= 0 && c->max_quads < 0) bad("--quench-quads-limit needs --max-quads");
-    if (isnan(c->target_d) && c->min_side > 0) bad("--min-side needs --target-d");
-    if (!isnan(c->target_d) && c->checkpoint) bad("--target-d cannot be combined with --checkpoint");
-    if (!strcmp(c->preset, "hex") && c->checkpoint) bad("--preset hex has nothing to checkpoint");
+    if (c->resume) ev_usage_error(prog, "--resume takes only -o, --checkpoint, --progress, --quiet besides it");
+    if (!c->out) ev_usage_error(prog, "no output given (-o FILE, or -o - for standard output)");
+    if (ev_integrate_params_check(&c->par)) ev_usage_error(prog, "%s", ev_error_message());
+    if (!isnan(c->target.d) && !strcmp(c->preset, "hex")) ev_usage_error(prog, "--target-d needs a disordered protocol, not --preset hex");
+    if (isnan(c->target.d) && c->target.max_quads >= 0) ev_usage_error(prog, "--max-quads needs --target-d");
+    if (c->target.quench_quads_limit >= 0 && c->target.quench_quads_limit < c->target.max_quads)
+        ev_usage_error(prog, "--quench-quads-limit (%ld) must not be below --max-quads (%ld)", c->target.quench_quads_limit, c->target.max_quads);
+    if (c->target.quench_quads_limit >= 0 && c->target.max_quads < 0) ev_usage_error(prog, "--quench-quads-limit needs --max-quads");
+    if (isnan(c->target.d) && c->target.min_side > 0) ev_usage_error(prog, "--min-side needs --target-d");
+    if (isnan(c->target.d) && c->keep_closest) ev_usage_error(prog, "--keep-closest needs --target-d");
+    if (!isnan(c->target.d) && c->checkpoint) ev_usage_error(prog, "--target-d cannot be combined with --checkpoint");
+    if (!strcmp(c->preset, "hex") && c->checkpoint) ev_usage_error(prog, "--preset hex has nothing to checkpoint");
+}
+
+/* The effective command: every option that decides the output file, the
+ * defaults and the preset's values included, so that it reproduces it. */
+static void effective_command(const config *c, ev_cmd *e)
+{
+    const ev_integrate_params *p = &c->par;
+    ev_cmd_word(e, prog);
+    if (strcmp(c->preset, "none")) ev_cmd_str(e, "--preset", c->preset);
+    ev_cmd_long(e, "--nx", c->nx);
+    ev_cmd_long(e, "--ny", c->ny);
+    ev_cmd_double(e, "--melt-time", p->melt_time);
+    /* a --target-d search starts from the given rate, else from its own guess */
+    if (isnan(c->target.d) || c->set_rate) ev_cmd_double(e, "--quench-rate", p->quench_rate);
+    ev_cmd_double(e, "--relax-time", p->relax_time);
+    if (c->has_quench_seed) ev_cmd_long(e, "--quench-seed", (long)c->quench_seed);
+    ev_cmd_double(e, "--kA", p->kA);
+    ev_cmd_double(e, "--P0", p->P0);
+    ev_cmd_double(e, "--sigma", p->sigma0);
+    ev_cmd_double(e, "--tau", p->tau);
+    ev_cmd_double(e, "--dt", p->dt);
+    ev_cmd_double(e, "--t1-threshold", p->t1_threshold);
+    ev_cmd_double(e, "--t1-length", p->t1_length);
+    ev_cmd_str(e, "--t1-tension", ev_integrate_t1_tension_name(p->t1_tension));
+    ev_cmd_long(e, "--seed", (long)p->seed);
+    ev_cmd_str(e, "--rng", ev_ou_rng_kind_name(p->rng));
+    ev_cmd_double(e, "--history-interval", p->history_interval);
+    if (c->t1_log) ev_cmd_word(e, "--t1-log");
+    if (!isnan(c->target.d)) {
+        ev_cmd_double(e, "--target-d", c->target.d);
+        ev_cmd_double(e, "--d-tolerance", c->target.tolerance);
+        ev_cmd_long(e, "--target-max-attempts", c->target.max_attempts);
+        if (c->target.max_quads >= 0) ev_cmd_long(e, "--max-quads", c->target.max_quads);
+        if (c->target.quench_quads_limit >= 0) ev_cmd_long(e, "--quench-quads-limit", c->target.quench_quads_limit);
+        if (c->target.min_side > 0) ev_cmd_double(e, "--min-side", c->target.min_side);
+        if (c->keep_closest) ev_cmd_word(e, "--keep-closest");
+    }
+    ev_cmd_str(e, "-o", c->out);
 }
 
 /* ---- signals ---- */
@@ -301,52 +297,13 @@ static int check_output_dir(const char *path)
     return EV_OK;
 }
 
-typedef struct target_log {
-    size_t n;
-    double rate[10000], d[10000];
-    int64_t seed[10000];
-    int64_t quads[10000];        /* quadrilaterals of each attempt's sample */
-    int64_t quads_quench[10000]; /* ... at the end of its quench */
-    double min_side[10000];      /* shortest side of each attempt's sample (NaN: not relaxed) */
-    int reached;
-    size_t best; /* index of the attempt written */
-} target_log;
-
-static int write_params(hid_t f, const config *c)
+/* Write the result; command is the effective command, argc/argv the command
+ * line as given; g may be NULL for the bare lattice t. */
+static int write_result(const config *c, const ev_cmd *command, int argc, char **argv, const ev_tissue *t,
+                        const ev_integrate *g, const ev_target_log *tl)
 {
-    const ev_integrate_params *p = &c->par;
-    int st = ev_h5_attr_write_string(f, "preset", c->preset);
-    if (!st) st = ev_h5_attr_write_int(f, "nx", c->nx);
-    if (!st) st = ev_h5_attr_write_int(f, "ny", c->ny);
-    if (!st) st = ev_h5_attr_write_double(f, "kA", p->kA);
-    if (!st) st = ev_h5_attr_write_double(f, "P0", p->P0);
-    if (!st) st = ev_h5_attr_write_double(f, "tau", p->tau);
-    if (!st) st = ev_h5_attr_write_double(f, "sigma", p->sigma0);
-    if (!st) st = ev_h5_attr_write_double(f, "dt", p->dt);
-    if (!st) st = ev_h5_attr_write_double(f, "melt_time", p->melt_time);
-    if (!st) st = ev_h5_attr_write_double(f, "quench_rate", p->quench_rate);
-    if (!st) st = ev_h5_attr_write_double(f, "relax_time", p->relax_time);
-    if (!st) st = ev_h5_attr_write_double(f, "t1_threshold", p->t1_threshold);
-    if (!st) st = ev_h5_attr_write_double(f, "t1_length", p->t1_length);
-    if (!st) st = ev_h5_attr_write_double(f, "t1_new_edge_length", p->t1_length * p->t1_threshold);
-    if (!st) st = ev_h5_attr_write_string(f, "t1_tension", ev_integrate_t1_tension_name(p->t1_tension));
-    if (!st) st = ev_h5_attr_write_int(f, "seed", (int64_t)p->seed);
-    if (!st) st = ev_h5_attr_write_int(f, "quench_seed", c->has_quench_seed ? (int64_t)c->quench_seed : -1);
-    if (!st) st = ev_h5_attr_write_double(f, "history_interval", p->history_interval);
-    if (!st) st = ev_h5_attr_write_double(f, "target_d", c->target_d);
-    if (!st) st = ev_h5_attr_write_double(f, "d_tolerance", c->d_tol);
-    if (!st) st = ev_h5_attr_write_int(f, "target_max_attempts", c->target_max);
-    if (!st) st = ev_h5_attr_write_int(f, "target_max_quads", c->max_quads);
-    if (!st) st = ev_h5_attr_write_int(f, "target_quench_quads_limit", c->quench_quads_limit);
-    if (!st) st = ev_h5_attr_write_double(f, "target_min_side", c->min_side);
-    if (!st) st = ev_h5_attr_write_string(f, "rng", ev_ou_rng_kind_name(p->rng));
-    return st;
-}
-
-/* Write the result; g may be NULL for the bare lattice t. */
-static int write_result(const config *c, int argc, char **argv, const ev_tissue *t, const ev_integrate *g,
-                        const target_log *tl)
-{
+    char producer[256];
+    ev_cli_producer(prog, producer, sizeof producer);
     int st;
     ev_tissue *w = ev_tissue_copy(t);
     if (!w) return EV_ENOMEM;
@@ -361,8 +318,12 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
         return st;
     }
     hid_t f = out->file;
-    st = ev_tissue_write_file(f, w, PRODUCER, argc, argv);
-    if (!st) st = write_params(f, c);
+    st = ev_tissue_write_file(f, w, producer, command->argc, command->argv);
+    if (!st) st = ev_h5_write_command(f, "command_line", argc, argv);
+    ev_generate_desc desc = {.preset = c->preset, .nx = c->nx, .ny = c->ny, .par = &c->par,
+                             .has_quench_seed = c->has_quench_seed, .quench_seed = c->quench_seed,
+                             .target = &c->target};
+    if (!st) st = ev_generate_write_params(f, &desc);
     if (!st) st = ev_h5_attr_write_double(f, "d", ev_tissue_disorder(w));
     if (!st) st = ev_h5_attr_write_int(f, "n_cells", w->nc);
     if (!st && g) {
@@ -373,17 +334,7 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
         if (!st) st = ev_integrate_write_history(f, g);
         if (!st && g->log_t1) st = ev_integrate_write_t1_log(f, g);
     }
-    if (!st && tl) {
-        hsize_t n = tl->n;
-        st = ev_h5_write_double(f, "target/quench_rate", 1, &n, tl->rate);
-        if (!st) st = ev_h5_write_int64(f, "target/quench_seed", 1, &n, tl->seed);
-        if (!st) st = ev_h5_write_double(f, "target/d", 1, &n, tl->d);
-        if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals", 1, &n, tl->quads);
-        if (!st) st = ev_h5_write_int64(f, "target/quadrilaterals_quench", 1, &n, tl->quads_quench);
-        if (!st) st = ev_h5_write_double(f, "target/min_side", 1, &n, tl->min_side);
-        if (!st) st = ev_h5_attr_write_int(f, "target_attempts", (int64_t)tl->n);
-        if (!st) st = ev_h5_attr_write_int(f, "target_reached", tl->reached);
-    }
+    if (!st && tl) st = ev_target_write_log(f, tl);
     if (!st) st = ev_integrate_describe(f);
     ev_tissue_free(w);
     if (st) {
@@ -399,10 +350,12 @@ static int write_result(const config *c, int argc, char **argv, const ev_tissue 
 
 static int write_checkpoint(const char *path, const ev_integrate *g, int argc, char **argv)
 {
+    char producer[256];
+    ev_cli_producer(prog, producer, sizeof producer);
     ev_h5out *out = NULL;
     int st = ev_h5out_open(path, &out);
     if (st) return st;
-    st = ev_h5_write_provenance(out->file, CK_SCHEMA, 1, PRODUCER, argc, argv);
+    st = ev_h5_write_provenance(out->file, CK_SCHEMA, 1, producer, argc, argv);
     /* the run's own command line, NUL-separated, for the resumed output */
     size_t n = 0;
     for (int i = 0; i < argc; i++) n += strlen(argv[i]) + 1;
@@ -547,169 +500,160 @@ static void summary(const config *c, const ev_tissue *t, const ev_integrate *g, 
                 ev_tissue_disorder(t), wall);
 }
 
-/* Initial guess of log10(r_q) for a target d (the paper's map, SM II):
- * linear in log10 r_q through (1/500, 0.213) and (1/10, 0.437). */
-static double guess_log_rate(double D)
+/* What the search's callbacks need of the run. */
+typedef struct search_ctx {
+    const config *c;
+    ev_progress *pr;
+    int argc;
+    char **argv;
+} search_ctx;
+
+static int search_run(void *vctx, ev_integrate *g, int64_t until, const char *label)
 {
-    double x0 = log10(1.0 / 500.0), x1 = log10(1.0 / 10.0);
-    return x0 + (D - 0.213) * (x1 - x0) / (0.437 - 0.213);
+    search_ctx *x = vctx;
+    return run(g, x->c, x->pr, x->argc, x->argv, until, label);
 }
 
-/* Append one attempt to the search record. */
-static void log_attempt(target_log *tl, double rate, int64_t seed, double d, int64_t quads, int64_t quads_quench,
-                        double min_side)
+/* One line on stderr per attempt (not with --quiet). */
+static void search_report(void *vctx, const ev_target_log *tl, size_t k, double D)
 {
-    tl->rate[tl->n] = rate;
-    tl->seed[tl->n] = seed;
-    tl->d[tl->n] = d;
-    tl->quads[tl->n] = quads;
-    tl->quads_quench[tl->n] = quads_quench;
-    tl->min_side[tl->n] = min_side;
-    tl->n++;
+    search_ctx *x = vctx;
+    if (x->c->quiet) return;
+    const char *nl = x->pr->enabled ? "\n" : "";
+    if (isnan(tl->d[k]))
+        fprintf(stderr, "%s%s: target d = %.4f: try %zu quench rate %.6g: %lld quadrilaterals after the quench, not relaxed\n",
+                nl, prog, D, k + 1, tl->rate[k], (long long)tl->quads_quench[k]);
+    else
+        fprintf(stderr, "%s%s: target d = %.4f: try %zu quench rate %.6g -> d = %.4f, quadrilaterals: %lld (%lld after the quench), shortest side %.4g\n",
+                nl, prog, D, k + 1, tl->rate[k], tl->d[k], (long long)tl->quads[k], (long long)tl->quads_quench[k],
+                tl->min_side[k]);
 }
 
-static int run_target(const config *c, ev_integrate *g, ev_progress *pr, int argc, char **argv,
-                      ev_integrate **best_out, target_log *tl)
+/* A resume: the checkpoint's command line defines the run, c (parsed from
+ * the resume's own command line) gives -o, --checkpoint, --progress, --quiet.
+ * Parses the stored command line into cli and c, loads *g. Returns
+ * EV_EXIT_OK or the exit code of a bad checkpoint. */
+static int load_resume(ev_cli *cli, config *c, ev_integrate **g, char ***run_argv, char **argbuf)
 {
-    int st = run(g, c, pr, argc, argv, g->quench_start, "");
-    if (st) return st;
-    const double D = c->target_d, xmax = 1.0, xmin = -5.0;
-    double x = c->set_rate ? (isinf(c->par.quench_rate) ? INFINITY : log10(c->par.quench_rate)) : guess_log_rate(D);
-    if (x > xmax) x = INFINITY;
-    if (x < xmin) x = xmin;
+    if (c->not_with_resume[0])
+        ev_usage_error(prog, "%s cannot be combined with --resume (the checkpoint holds every parameter)",
+                       c->not_with_resume);
+    const config rc = *c;
+    int run_argc = 0;
+    if (read_checkpoint(rc.resume, g, &run_argc, run_argv, argbuf)) {
+        ev_report_error(prog);
+        return EV_EXIT_INPUT;
+    }
+    ev_cli_free(cli);
+    ev_usage_error_stored(rc.resume);
+    parse(cli, run_argc, *run_argv, c);
+    finish_run(c);
+    ev_usage_error_stored(NULL);
+    if (rc.out) c->out = rc.out;
+    if (rc.checkpoint) c->checkpoint = rc.checkpoint;
+    c->progress = rc.progress;
+    c->quiet = rc.quiet;
+    if (!isnan(c->target.d)) {
+        fprintf(stderr, "%s: %s: checkpoint of a --target-d run cannot be resumed\n", prog, rc.resume);
+        return EV_EXIT_INPUT;
+    }
+    return EV_EXIT_OK;
+}
+
+/* The --target-d search from g and its outcome: the sample written (exit 0),
+ * or a miss without --keep-closest (exit 3, no file). */
+static int run_target(const config *c, const ev_cli *cli, const ev_cmd *eff, ev_integrate *g, ev_progress *pr,
+                      double w0)
+{
+    static ev_target_log tl;
     ev_integrate *best = NULL;
-    double best_err = INFINITY;
-    for (long k = 0; k < c->target_max; k++) {
-        ev_integrate *trial = ev_integrate_copy(g);
-        if (!trial) {
-            st = EV_ENOMEM;
-            break;
-        }
-        double rate = isinf(x) ? INFINITY : pow(10.0, x);
-        unsigned long qs = (unsigned long)((c->par.seed + 1000003UL * (unsigned long)k) & 0xffffffffUL);
-        int reseed = k > 0 || c->has_quench_seed;
-        if (k == 0 && c->has_quench_seed) qs = c->quench_seed;
-        if ((st = ev_integrate_set_quench(trial, rate, reseed, qs))) {
-            ev_integrate_free(trial);
-            break;
-        }
-        char label[48];
-        snprintf(label, sizeof label, "try %ld ", k + 1);
-        /* to the end of the quench (same trajectory as one run), then the relaxation */
-        int64_t quench_end = trial->quench_start + trial->n_quench;
-        if ((st = run(trial, c, pr, argc, argv, quench_end, label))) {
-            ev_integrate_free(trial);
-            break;
-        }
-        int quads_quench = ev_tissue_count_sided(trial->t, 4);
-        if (c->quench_quads_limit >= 0 && quads_quench > c->quench_quads_limit) {
-            /* not relaxed: recorded with d = NaN and -1 quadrilaterals; the rate stays */
-            log_attempt(tl, rate, reseed ? (int64_t)qs : -1, NAN, -1, quads_quench, NAN);
-            if (!c->quiet)
-                fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g: %d quadrilaterals after the quench, not relaxed\n",
-                        pr->enabled ? "\n" : "", prog, D, k + 1, rate, quads_quench);
-            ev_integrate_free(trial);
-            continue;
-        }
-        if ((st = run(trial, c, pr, argc, argv, -1, label)) || (st = ev_integrate_finish(trial))) {
-            ev_integrate_free(trial);
-            break;
-        }
-        double d = ev_tissue_disorder(trial->t);
-        int quads = ev_tissue_count_sided(trial->t, 4);
-        double lmin = ev_tissue_min_side(trial->t);
-        log_attempt(tl, rate, reseed ? (int64_t)qs : -1, d, quads, quads_quench, lmin);
-        if (!c->quiet)
-            fprintf(stderr, "%s%s: target d = %.4f: try %ld quench rate %.6g -> d = %.4f, quadrilaterals: %d (%d after the quench), shortest side %.4g\n",
-                    pr->enabled ? "\n" : "", prog, D, k + 1, rate, d, quads, quads_quench, lmin);
-        /* an attempt with too many quadrilaterals or too short a side ranks behind every one within the limits */
-        int limits_ok = (c->max_quads < 0 || quads <= c->max_quads) && lmin >= c->min_side;
-        double err = fabs(d - D) + (limits_ok ? 0.0 : 2.0);
-        if (err < best_err) {
-            ev_integrate_free(best);
-            best = trial;
-            best_err = err;
-            tl->best = tl->n - 1;
-        } else {
-            ev_integrate_free(trial);
-        }
-        if (limits_ok && err <= c->d_tol) {
-            tl->reached = 1;
-            break;
-        }
-        /* Next rate: secant between the closest attempts on either side, else a half-decade step. */
-        double lo_x = NAN, lo_d = -INFINITY, hi_x = NAN, hi_d = INFINITY;
-        for (size_t i = 0; i < tl->n; i++) {
-            double xi = isinf(tl->rate[i]) ? xmax + 0.5 : log10(tl->rate[i]);
-            if (tl->d[i] < D && tl->d[i] > lo_d) { lo_d = tl->d[i]; lo_x = xi; }
-            if (tl->d[i] > D && tl->d[i] < hi_d) { hi_d = tl->d[i]; hi_x = xi; }
-        }
-        double xc = isinf(x) ? xmax + 0.5 : x;
-        if (!isnan(lo_x) && !isnan(hi_x)) {
-            xc = lo_x + (D - lo_d) * (hi_x - lo_x) / (hi_d - lo_d);
-        } else if (!isnan(lo_x)) {
-            xc = lo_x + 0.5; /* too ordered: quench faster */
-        } else {
-            xc = hi_x - 0.5; /* too disordered: quench slower */
-        }
-        x = xc > xmax ? INFINITY : (xc < xmin ? xmin : xc);
-    }
+    search_ctx sx = {c, pr, cli->argc, cli->argv};
+    ev_target_params tp = c->target;
+    tp.first_rate = c->set_rate ? c->par.quench_rate : NAN;
+    tp.has_quench_seed = c->has_quench_seed;
+    tp.quench_seed = c->quench_seed;
+    int st = ev_target_search(g, &tp, search_run, search_report, &sx, &tl, &best);
+    ev_progress_end(pr);
+    if (st == EV_EINTR) return exit_for_signal();
     if (st) {
-        ev_integrate_free(best);
-        return st;
+        ev_report_error(prog);
+        return EV_EXIT_INPUT;
     }
-    if (!best)
-        return ev_error_set(EV_ENOCONV, "target d = %.4f: all %zu attempts had more than %ld quadrilaterals after the quench (none relaxed)",
-                            D, tl->n, c->quench_quads_limit);
-    *best_out = best;
-    return EV_OK;
+    int code = EV_EXIT_OK;
+    if (!tl.reached) {
+        char quads[64] = "", side[64] = "";
+        if (c->target.max_quads >= 0)
+            snprintf(quads, sizeof quads, " with at most %ld quadrilaterals", c->target.max_quads);
+        if (c->target.min_side > 0)
+            snprintf(side, sizeof side, "%s sides >= %g", quads[0] ? " and" : " with", c->target.min_side);
+        fprintf(stderr, "%s: %starget d = %.4f%s%s not reached within %ld attempts; %s (d = %.4f, %d quadrilaterals, shortest side %.4g)%s\n",
+                prog, c->keep_closest ? "warning: " : "", c->target.d, quads, side, c->target.max_attempts,
+                c->keep_closest ? "wrote the closest sample" : "no output written; the closest sample had",
+                ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4), ev_tissue_min_side(best->t),
+                c->keep_closest ? " (target_reached = 0)" : "; --keep-closest writes it");
+        if (!c->keep_closest) code = EV_EXIT_TARGET;
+    }
+    if (code == EV_EXIT_OK) {
+        /* the root attributes describe the sample written */
+        config cw = *c;
+        cw.par.quench_rate = best->par.quench_rate;
+        cw.has_quench_seed = tl.seed[tl.best] >= 0;
+        cw.quench_seed = (unsigned long)(tl.seed[tl.best] >= 0 ? tl.seed[tl.best] : 0);
+        if (write_result(&cw, eff, cli->argc, cli->argv, best->t, best, &tl)) {
+            ev_report_error(prog);
+            code = EV_EXIT_INPUT;
+        } else {
+            summary(c, best->t, best, ev_wall_time() - w0);
+        }
+    }
+    ev_integrate_free(best);
+    return code;
+}
+
+/* The plain protocol from g: melt, (reseed), quench, relax; write. */
+static int run_plain(const config *c, const ev_cli *cli, const ev_cmd *eff, ev_integrate *g, ev_progress *pr,
+                     double w0)
+{
+    int st = EV_OK;
+    if (c->has_quench_seed && g->step <= g->quench_start) {
+        st = run(g, c, pr, cli->argc, cli->argv, g->quench_start, "");
+        if (!st) ev_ou_seed(g->ou, c->quench_seed);
+    }
+    if (!st) st = run(g, c, pr, cli->argc, cli->argv, -1, "");
+    ev_progress_end(pr);
+    if (st == EV_EINTR) return exit_for_signal();
+    if (st || ev_integrate_finish(g) || write_result(c, eff, cli->argc, cli->argv, g->t, g, NULL)) {
+        ev_report_error(prog);
+        return EV_EXIT_INPUT;
+    }
+    summary(c, g->t, g, ev_wall_time() - w0);
+    return EV_EXIT_OK;
 }
 
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
     ev_h5_init();
+    /* static: reachable (not a leak) when an option error or --help exits early */
+    static ev_cli cli = {.prog = "epivae-generate", .usage = usage};
     config c;
-    int run_argc = argc;
-    char **run_argv = argv;
+    char **run_argv = NULL; /* a resume: the checkpoint's command line */
     char *argbuf = NULL;
     ev_integrate *g = NULL;
     ev_tissue *lattice = NULL;
+    ev_cmd eff;
+    ev_cmd_init(&eff);
     int code = EV_EXIT_OK;
 
-    /* A resume: the checkpoint's command line defines the run. */
-    config rc;
-    config_default(&rc);
-    int is_resume = 0;
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--resume") || !strncmp(argv[i], "--resume=", 9)) is_resume = 1;
-    if (is_resume) {
-        parse(argc, argv, &rc, 1);
-        if (!rc.resume) bad("--resume needs a value");
-        if (read_checkpoint(rc.resume, &g, &run_argc, &run_argv, &argbuf)) {
-            ev_report_error(prog);
-            return EV_EXIT_INPUT;
-        }
-        reparse_file = rc.resume;
-        parse_run(run_argc, run_argv, &c);
-        reparse_file = NULL;
-        if (rc.out) c.out = rc.out;
-        if (rc.checkpoint) c.checkpoint = rc.checkpoint;
-        c.progress = rc.progress;
-        c.quiet = rc.quiet;
-        if (!isnan(c.target_d)) {
-            fprintf(stderr, "%s: %s: checkpoint of a --target-d run cannot be resumed\n", prog, rc.resume);
-            code = EV_EXIT_INPUT;
-            goto done;
-        }
-    } else {
-        parse_run(argc, argv, &c);
-    }
-    if (check_output_dir(c.out)) {
-        ev_report_error(prog);
-        code = EV_EXIT_INPUT;
-        goto done;
-    }
+    parse(&cli, argc, argv, &c);
+    if (c.resume) code = load_resume(&cli, &c, &g, &run_argv, &argbuf);
+    else finish_run(&c);
+    if (code != EV_EXIT_OK) goto done;
+    /* cli.argv, the command line as given: checkpoints store it, files keep it as command_line */
+    cli.output = c.out;
+    ev_cli_check_output(&cli);
+    effective_command(&c, &eff);
+    if (ev_cmd_check(&eff) || check_output_dir(c.out)) goto fail;
     install_signals();
     double w0 = ev_wall_time();
     ev_progress pr;
@@ -717,7 +661,7 @@ int main(int argc, char **argv)
 
     if (!strcmp(c.preset, "hex")) {
         if (!(lattice = ev_tissue_hex_lattice(c.nx, c.ny))) goto fail;
-        if (write_result(&c, run_argc, run_argv, lattice, NULL, NULL)) goto fail;
+        if (write_result(&c, &eff, cli.argc, cli.argv, lattice, NULL, NULL)) goto fail;
         summary(&c, lattice, NULL, ev_wall_time() - w0);
         goto done;
     }
@@ -726,54 +670,7 @@ int main(int argc, char **argv)
         if (!(g = ev_integrate_alloc(lattice, &c.par))) goto fail;
         g->log_t1 = c.t1_log;
     }
-    if (!isnan(c.target_d)) {
-        static target_log tl;
-        ev_integrate *best = NULL;
-        int st = run_target(&c, g, &pr, run_argc, run_argv, &best, &tl);
-        ev_progress_end(&pr);
-        if (st == EV_EINTR) {
-            code = exit_for_signal();
-            goto done;
-        }
-        if (st) goto fail;
-        /* the root attributes describe the sample written */
-        config cw = c;
-        cw.par.quench_rate = best->par.quench_rate;
-        cw.has_quench_seed = tl.seed[tl.best] >= 0;
-        cw.quench_seed = (unsigned long)(tl.seed[tl.best] >= 0 ? tl.seed[tl.best] : 0);
-        if (write_result(&cw, run_argc, run_argv, best->t, best, &tl)) {
-            ev_integrate_free(best);
-            goto fail;
-        }
-        summary(&c, best->t, best, ev_wall_time() - w0);
-        if (!tl.reached) {
-            char quads[64] = "", side[64] = "";
-            if (c.max_quads >= 0)
-                snprintf(quads, sizeof quads, " with at most %ld quadrilaterals", c.max_quads);
-            if (c.min_side > 0) snprintf(side, sizeof side, "%s sides >= %g", quads[0] ? " and" : " with", c.min_side);
-            fprintf(stderr, "%s: target d = %.4f%s%s not reached within %ld attempts; wrote the closest sample (d = %.4f, %d quadrilaterals, shortest side %.4g)\n",
-                    prog, c.target_d, quads, side, c.target_max, ev_tissue_disorder(best->t), ev_tissue_count_sided(best->t, 4),
-                    ev_tissue_min_side(best->t));
-            code = 3;
-        }
-        ev_integrate_free(best);
-        goto done;
-    }
-    /* plain protocol: melt, (reseed), quench, relax */
-    int st = EV_OK;
-    if (c.has_quench_seed && g->step <= g->quench_start) {
-        st = run(g, &c, &pr, run_argc, run_argv, g->quench_start, "");
-        if (!st) ev_ou_seed(g->ou, c.quench_seed);
-    }
-    if (!st) st = run(g, &c, &pr, run_argc, run_argv, -1, "");
-    ev_progress_end(&pr);
-    if (st == EV_EINTR) {
-        code = exit_for_signal();
-        goto done;
-    }
-    if (st || ev_integrate_finish(g)) goto fail;
-    if (write_result(&c, run_argc, run_argv, g->t, g, NULL)) goto fail;
-    summary(&c, g->t, g, ev_wall_time() - w0);
+    code = !isnan(c.target.d) ? run_target(&c, &cli, &eff, g, &pr, w0) : run_plain(&c, &cli, &eff, g, &pr, w0);
     goto done;
 fail:
     ev_report_error(prog);
@@ -781,7 +678,9 @@ fail:
 done:
     ev_integrate_free(g);
     ev_tissue_free(lattice);
-    if (run_argv != argv) free(run_argv);
+    ev_cmd_free(&eff);
+    ev_cli_free(&cli);
+    free(run_argv);
     free(argbuf);
     return code;
 }

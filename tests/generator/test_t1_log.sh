@@ -19,8 +19,7 @@ SMALL="--nx 6 --ny 6 --melt-time 20 --relax-time 10 --seed 3 --quiet"
 "$GEN" $SMALL -o plain.h5 || bad "plain run"
 "$GEN" $SMALL --t1-log -o log.h5 || bad "--t1-log run"
 "$GEN" --nx 6 --ny 6 --melt-time 10 --relax-time 5 --seed 3 --target-d 0.3 --target-max-attempts 2 --t1-log \
-    --quiet -o target.h5 2>/dev/null
-[ $? -le 3 ] && [ -f target.h5 ] || bad "--target-d --t1-log run"
+    --keep-closest --quiet -o target.h5 2>/dev/null && [ -f target.h5 ] || bad "--target-d --t1-log run"
 $PY - <<'PYEOF' && ok "/t1_events: one row per T1, cells exist, lengths, history counts" || bad "/t1_events contents"
 import h5py, numpy as np
 with h5py.File("plain.h5", "r") as p, h5py.File("log.h5", "r") as f:

@@ -76,7 +76,10 @@ for t in epivae-generate epivae-relax3d epivae-analyze epivae-xdmf epivae-import
 done
 for t in epivae-generate epivae-relax3d epivae-analyze; do
   ldd "$BIN/$t" | grep -q "libepivae.so.$MAJOR => $(realpath "$L")/" || fail "installed $t does not load the installed libepivae"
-  [ "$("$BIN/$t" --version)" = "$t $VER" ] || fail "installed $t --version is not '$t $VER'"
+  case "$("$BIN/$t" --version)" in  # "TOOL VERSION" or "TOOL VERSION (git describe)"
+    "$t $VER"|"$t $VER ("*")") ;;
+    *) fail "installed $t --version is not '$t $VER' (or '$t $VER (describe)')" ;;
+  esac
 done
 
 # man pages, made from --help when help2man was there at build time

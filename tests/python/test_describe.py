@@ -74,7 +74,7 @@ def main():
         run(GEN, "--nx", 6, "--ny", 6, "--melt-time", 10, "--relax-time", 10, "--seed", 3, "--quiet",
             "--checkpoint", j("ck.h5"), "--checkpoint-interval", 5, "-o", j("gen.h5"))
         run(GEN, "--nx", 6, "--ny", 6, "--melt-time", 10, "--relax-time", 5, "--seed", 3, "--target-d", 0.3,
-            "--target-max-attempts", 2, "--quiet", "-o", j("target.h5"), codes=(0, 3))
+            "--target-max-attempts", 2, "--keep-closest", "--quiet", "-o", j("target.h5"))
         run(GEN, "--nx", 6, "--ny", 6, "--melt-time", 10, "--relax-time", 0, "--t1-log", "--quiet", "-o", j("t1.h5"))
         run(GEN, "--preset", "hex", "--nx", 4, "--ny", 4, "--quiet", "-o", j("hex.h5"))
         run(RELAX, j("gen.h5"), "--S0", 5.9, "--xi-sweep", "0.8:1.2:3", "--quiet", "-o", j("vae.h5"))
