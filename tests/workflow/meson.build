@@ -7,3 +7,7 @@ test('workflow', find_program('sh'),
 test('workflow-slurm', find_program('sh'),
   args : [files('test_slurm.sh')],
   env : test_env, suite : 'slurm', timeout : 3600, is_parallel : false)
+# The ensemble rules (workflow/rules/ensemble.smk) on a tiny ensemble-quick: table, page, resumption.
+test('workflow-ensemble', find_program('sh'),
+  args : [files('test_ensemble.sh')],
+  env : test_env, suite : 'workflow', timeout : 300)
