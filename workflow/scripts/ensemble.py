@@ -151,7 +151,23 @@ w(f"![q_min and q* against d]({rel}/ensemble_q_vs_d.png)")
 w("")
 w(f"![q* against 1/N]({rel}/ensemble_q_star_vs_N.png)")
 w("")
-w("The samples' rows (one a sample: d, P(4), quadrilaterals, q_min, q*, critical and capped states) are "
-  f"`results/{cfgname}/ensemble_samples.tsv`.")
+w("## The samples")
+w("")
+w("One row a sample (`results/%s/ensemble_samples.tsv`): q_min and q* are NaN (—) where the sweep "
+  "does not define them." % cfgname)
+w("")
+w("| sample | d | P(4) | quadrilaterals | q_min | q* | critical | capped |")
+w("|---|---|---|---|---|---|---|---|")
+
+
+def cell(x, nd):
+    return f"{x:.{nd}f}" if math.isfinite(x) else "—"
+
+
+for srow in samples:
+    name = os.path.splitext(os.path.basename(srow["file"]))[0]
+    w(f"| {name} | {cell(num(srow, 'd'), 4)} | {cell(num(srow, 'p4'), 4)} | {int(num(srow, 'n_quads'))} | "
+      f"{cell(num(srow, 'q_min'), 4)} | {cell(num(srow, 'q_star'), 5)} | {int(num(srow, 'n_critical'))} | "
+      f"{int(num(srow, 'n_capped'))} |")
 with open(sp["page"], "w") as f:
     f.write("\n".join(out) + "\n")
