@@ -72,6 +72,12 @@ static void usage(FILE *f)
             "                          of every relaxation (default 1.25; 0 = off)\n"
             "Other:\n"
             "  -o, --output FILE|-     output sweep file (required)\n"
+            "  --checkpoint FILE       write the finished states and what the sweep needs to go on to FILE (atomically),\n"
+            "                          every --checkpoint-interval and on SIGTERM/SIGINT (then exit 143/130); removed\n"
+            "                          once the output is written\n"
+            "  --checkpoint-interval S seconds between two checkpoints (default " STR(CK_INTERVAL) "; 0 = after every state)\n"
+            "  --resume FILE           go on from the checkpoint FILE of this same command: the output is the same,\n"
+            "                          byte for byte, as that of the run never stopped\n"
             "  --progress | --quiet    force / silence progress on stderr (warnings are always printed)\n"
             "  --help, --version\n",
             prog);
@@ -80,8 +86,10 @@ static void usage(FILE *f)
 enum {
     O_MODEL = 256, O_ASYM, O_GENERAL, O_S0, O_GAMMA, O_KV, O_KA, O_KH, O_H0, O_KP, O_L0, O_XI, O_XISW, O_P0SW,
     O_GSW, O_FREE, O_REFINE, O_THRESH, O_PERTURB, O_SEED, O_MIN, O_FTOL, O_MAXS, O_DT, O_DTMAX, O_PROGRESS,
-    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED, O_CUSPS, O_CRIT
+    O_QUIET, O_HELP, O_VERSION, O_PONCE, O_DTS, O_PRED, O_CUSPS, O_CRIT, O_CKPT, O_CKINT, O_RESUME
 };
+
+#define CK_INTERVAL 60 /* seconds */
 
 typedef struct report_ctx {
     ev_progress prog;
@@ -89,6 +97,7 @@ typedef struct report_ctx {
     double ftol;
     long max_steps;
     int cusps;          /* collapsed sides are resolved (rp.cusps and a model that supports it) */
+    long stop_after;    /* test hook EPIVAE_STOP_AFTER=N: SIGTERM to itself after the N-th finished state */
 } report_ctx;
 
 
@@ -122,12 +131,41 @@ static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, i
     snprintf(extra, sizeof extra, "%s=%.6g <p>=%.8f it=%ld%s", c->cname, row->control, row->mean_p, row->iterations,
              row->refined ? " (refine)" : "");
     ev_progress_update(&c->prog, "relax3d", done > total ? total : done, total, extra);
+    if (c->stop_after > 0 && done == c->stop_after) raise(SIGTERM);
 }
 
+/* With --checkpoint the sweep stops itself and writes its checkpoint (ev_relax_ckpt stop), also at
+ * a repeated SIGTERM (a batch system may send one to every process of a job); else, or at a second
+ * SIGINT, the run ends here. */
+static volatile sig_atomic_t got_signal, defer_signal;
 static void on_signal(int sig)
 {
+    if (defer_signal && (!got_signal || sig == SIGTERM)) {
+        if (!got_signal) got_signal = sig;
+        return;
+    }
     ev_h5out_unlink_pending();
     _exit(sig == SIGINT ? EV_EXIT_SIGINT : EV_EXIT_SIGTERM);
+}
+
+/* argv without the options of checkpoints (NAME VALUE or NAME=VALUE): the output's provenance is
+ * that of the run as if never stopped. Returns the new argc. */
+static int drop_checkpoint_options(int argc, char **argv)
+{
+    static const char *const names[] = {"--checkpoint", "--checkpoint-interval", "--resume"};
+    int k = 0;
+    for (int i = 0; i < argc; i++) {
+        int drop = 0;
+        for (size_t j = 0; j < sizeof names / sizeof names[0] && !drop; j++) {
+            size_t l = strlen(names[j]);
+            if (strcmp(argv[i], names[j]) == 0) drop = 2;
+            else if (strncmp(argv[i], names[j], l) == 0 && argv[i][l] == '=') drop = 1;
+        }
+        if (drop == 2 && i + 1 < argc) i++;
+        if (!drop) argv[k++] = argv[i];
+    }
+    argv[k] = NULL;
+    return k;
 }
 
 static int write_group_tissue(hid_t file, const char *name, const ev_tissue *t)
@@ -162,6 +200,8 @@ int main(int argc, char **argv)
         {"perturb-once", no_argument, 0, O_PONCE},    {"dt-stiffness", required_argument, 0, O_DTS},
         {"predictor", required_argument, 0, O_PRED},  {"cusps", required_argument, 0, O_CUSPS},
         {"critical-budget", required_argument, 0, O_CRIT},
+        {"checkpoint", required_argument, 0, O_CKPT}, {"checkpoint-interval", required_argument, 0, O_CKINT},
+        {"resume", required_argument, 0, O_RESUME},
         {"help", no_argument, 0, O_HELP},             {"version", no_argument, 0, O_VERSION},
         {0, 0, 0, 0}};
     int perturb_once = 0, predictor = EV_PREDICT_NONE, cusps = 1;
@@ -173,7 +213,8 @@ int main(int argc, char **argv)
     long seed = 1, max_steps = -1, nsweep = 0, critical_budget = -1;
     double a = NAN, b = NAN;
     int control = -1, nsweeps = 0, method = -1; /* -1: auto */
-    const char *output = NULL, *sweep_opt = NULL;
+    const char *output = NULL, *sweep_opt = NULL, *ck_path = NULL, *resume = NULL;
+    double ck_interval = CK_INTERVAL;
     /* getopt permutes argv: keep the command line as given for provenance */
     /* static: reachable (not a leak) when an option error or --help exits early */
     static char **cmd;
@@ -242,6 +283,9 @@ int main(int argc, char **argv)
         case O_DT: dt = ev_opt_positive(prog, "--dt", optarg); break;
         case O_DTMAX: dt_max = ev_opt_positive(prog, "--dt-max", optarg); break;
         case 'o': output = optarg; break;
+        case O_CKPT: ck_path = optarg; break;
+        case O_CKINT: ck_interval = ev_opt_nonnegative(prog, "--checkpoint-interval", optarg); break;
+        case O_RESUME: resume = optarg; break;
         case O_PROGRESS: progress = 1; break;
         case O_QUIET: quiet = 1; break;
         case O_HELP: usage(stdout); return EV_EXIT_OK;
@@ -254,6 +298,8 @@ int main(int argc, char **argv)
     if (optind + 1 < argc) ev_usage_error(prog, "one INPUT only, got also '%s'", argv[optind + 1]);
     const char *input = argv[optind];
     if (!output) ev_usage_error(prog, "no output given (-o FILE, or -o - for stdout)");
+    if ((ck_path && strcmp(ck_path, "-") == 0) || (resume && strcmp(resume, "-") == 0))
+        ev_usage_error(prog, "--checkpoint and --resume need a file, not -");
     /* control */
     if (nsweeps > 1) ev_usage_error(prog, "give one sweep only (--xi-sweep, --p0-sweep or --gamma-sweep)");
     if (nsweeps == 0) {
@@ -323,6 +369,7 @@ int main(int argc, char **argv)
 
     gsl_set_error_handler_off();
     ev_h5_init();
+    defer_signal = ck_path != NULL;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
 
@@ -347,10 +394,21 @@ int main(int argc, char **argv)
 
     const int cusps_on = cusps && (model == EV_MODEL_PROJECTED || (!asym && !general && !free_box));
     report_ctx rc = {.cname = cname, .ftol = ftol, .max_steps = max_steps, .cusps = cusps_on};
+    const char *hook = getenv("EPIVAE_STOP_AFTER");
+    if (hook) rc.stop_after = atol(hook);
     ev_progress_init(&rc.prog, progress, quiet);
     double t0 = ev_wall_time();
-    st = ev_relax_sweep(r, control, values, (int)nsweep, refine, sw, report, &rc);
+    ev_relax_ckpt ck = {.path = ck_path, .resume = resume, .interval = ck_interval, .stop = &got_signal,
+                        .argc = argc, .argv = cmd};
+    st = ev_relax_sweep_ckpt(r, control, values, (int)nsweep, refine, sw, report, &rc, ck_path || resume ? &ck : NULL);
+    defer_signal = 0;
     ev_progress_end(&rc.prog);
+    if (st == EV_EINTR || got_signal) {
+        fprintf(stderr, "%s: interrupted by signal %d%s%s\n", prog, (int)got_signal, st == EV_EINTR ? "; " : "",
+                st == EV_EINTR ? ev_error_message() : "");
+        exit_code = got_signal == SIGINT ? EV_EXIT_SIGINT : EV_EXIT_SIGTERM;
+        goto done;
+    }
     if (st) {
         ev_report_error(prog);
         exit_code = EV_EXIT_INPUT;
@@ -372,9 +430,10 @@ int main(int argc, char **argv)
                 prog, sw->n, sw->n - (int)nsweep, ncount[0], ncount[1], ncount[2], ncount[3],
                 ev_minimize_method_name(method), ev_wall_time() - t0);
 
+    int cargc = drop_checkpoint_options(argc, cmd);
     if ((st = ev_h5out_open(output, &out))) goto write_fail;
     hid_t f = out->file;
-    if ((st = ev_h5_write_provenance(f, EV_SWEEP_SCHEMA, EV_SWEEP_SCHEMA_VERSION, "epivae-relax3d " EV_VERSION, argc,
+    if ((st = ev_h5_write_provenance(f, EV_SWEEP_SCHEMA, EV_SWEEP_SCHEMA_VERSION, "epivae-relax3d " EV_VERSION, cargc,
                                      cmd)))
         goto write_fail;
 #define AS(name, v) if (!st) st = ev_h5_attr_write_string(f, name, v)
@@ -439,6 +498,7 @@ int main(int argc, char **argv)
     st = ev_h5out_commit(out);
     out = NULL;
     if (st) goto write_fail;
+    if (ck_path) unlink(ck_path);
     goto done;
 write_fail:
     ev_error_prefix(st, "%s", strcmp(output, "-") == 0 ? "<stdout>" : output);

@@ -31,6 +31,8 @@ typedef struct ev_h5out {
     hid_t file;   /* open file id to write into */
     char *target; /* final path, or NULL for stdout */
     char *tmp;    /* temporary path being written */
+    int sync;     /* 0 (open's default); 1: commit flushes the file to disk (fsync) before the rename and
+                   * the folder after it, for a file that must survive a crash (checkpoints) */
 } ev_h5out;
 
 int ev_h5out_open(const char *path, ev_h5out **out);

@@ -4,6 +4,7 @@
 #include "ev_error.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <hdf5_hl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -196,6 +197,18 @@ static void out_free(ev_h5out *out)
     ev_pending_tmp[0] = '\0';
 }
 
+/* fsync a file or (folder = 1) a folder: 0, or -1 with errno set. */
+static int sync_path(const char *path, int folder)
+{
+    int fd = open(path, folder ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+    if (fd < 0) return -1;
+    int rc = fsync(fd);
+    int e = errno;
+    close(fd);
+    errno = e;
+    return rc;
+}
+
 int ev_h5out_commit(ev_h5out *out)
 {
     int st = EV_OK;
@@ -229,8 +242,17 @@ int ev_h5out_commit(ev_h5out *out)
         umask(mask);
         chmod(out->tmp, 0666 & ~mask);
     }
+    if (!st && out->sync && sync_path(out->tmp, 0))
+        st = ev_error_set(EV_EIO, "cannot flush '%s' to disk: %s", out->tmp, strerror(errno));
     if (!st && rename(out->tmp, out->target) != 0)
         st = ev_error_set(EV_EIO, "cannot move output into place as '%s': %s", out->target, strerror(errno));
+    if (!st && out->sync) {
+        /* the rename itself: flush the folder (ignored where a folder cannot be opened for it) */
+        const char *slash = strrchr(out->target, '/');
+        char *dir = slash ? strndup(out->target, slash == out->target ? 1 : (size_t)(slash - out->target)) : strdup(".");
+        if (dir) sync_path(dir, 1);
+        free(dir);
+    }
     if (st) unlink(out->tmp);
     out_free(out);
     return st;

@@ -99,6 +99,16 @@ double ev_minimize_dt_max(const ev_minimize *m);
 #define EV_MIN_MONITORED 2
 int ev_minimize_stalled(const ev_minimize *m);
 
+/* What the minimizer carries from one run (init) to the next, for
+ * checkpoints of a sweep: Newton keeps its factor, damping and curvature
+ * pairs (ev_newton_carry_*); the other methods start every run afresh and
+ * carry nothing (size 0). _save writes ev_minimize_carry_size doubles into
+ * buf; _load puts them back (EV_EINVAL for a size that does not fit m, as
+ * ev_newton_carry_load), so that the next run takes the same steps. */
+size_t ev_minimize_carry_size(const ev_minimize *m);
+void ev_minimize_carry_save(const ev_minimize *m, double *buf);
+int ev_minimize_carry_load(ev_minimize *m, const double *buf, size_t size);
+
 /* A check that ev_minimize_run makes every `every` iterations on the current
  * point x [n] (called with the params given to init): nonzero stops the run
  * (not converged, ev_minimize_stalled = EV_MIN_MONITORED). NULL removes it. */

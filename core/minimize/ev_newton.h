@@ -59,6 +59,18 @@ void ev_newton_set_admissible(ev_newton *w, ev_newton_admissible adm);
 /* mu back to the floor (the factor is kept). */
 void ev_newton_reset(ev_newton *w);
 
+/* What a solver carries from one run to the next (above: the kept factor's
+ * matrix K, B and D, its damping, the refresh flag and the curvature
+ * pairs), for checkpoints of a sweep: ev_newton_carry_size doubles (fixed
+ * for w); _save copies it into buf [size]; _load puts a saved carry back and
+ * factors the kept matrix again (the factor depends on K and the damping
+ * only), so that the following steps are those of the solver it was saved
+ * from, bit for bit. EV_EINVAL when buf [size] is not a carry of a solver of
+ * w's shape, EV_ENOCONV when the kept matrix does not factor. */
+size_t ev_newton_carry_size(const ev_newton *w);
+void ev_newton_carry_save(const ev_newton *w, double *buf);
+int ev_newton_carry_load(ev_newton *w, const double *buf, size_t size);
+
 /* One step from x [n], *f, g [n] (consistent with fdf at x); on EV_OK they are
  * the accepted point. EV_ENOCONV when no damping gives an acceptable step.
  * *nevals counts fdf calls. */

@@ -397,6 +397,19 @@ long ev_minimize_iterations(const ev_minimize *m) { return m->iter; }
 long ev_minimize_evaluations(const ev_minimize *m) { return m->nevals; }
 int ev_minimize_stalled(const ev_minimize *m) { return m->stalled; }
 
+size_t ev_minimize_carry_size(const ev_minimize *m) { return m->nw ? ev_newton_carry_size(m->nw) : 0; }
+
+void ev_minimize_carry_save(const ev_minimize *m, double *buf)
+{
+    if (m->nw) ev_newton_carry_save(m->nw, buf);
+}
+
+int ev_minimize_carry_load(ev_minimize *m, const double *buf, size_t size)
+{
+    if (m->nw) return ev_newton_carry_load(m->nw, buf, size);
+    return size == 0 ? EV_OK : ev_error_set(EV_EINVAL, "a minimizer carry of %zu values for a %s minimizer, which carries none", size, names[m->method]);
+}
+
 void ev_minimize_set_monitor(ev_minimize *m, ev_minimize_monitor fn, long every)
 {
     m->monitor = fn;

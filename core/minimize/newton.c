@@ -86,6 +86,78 @@ void ev_newton_free(ev_newton *w)
 
 void ev_newton_reset(ev_newton *w) { w->mu = 0.0; }
 
+/* Carry layout: have_factor, refresh, floor, fmu, mu, pair count, then the
+ * values of K [nnz], B [k m], D [k k], the pairs oldest first (s [n], y [n]
+ * each) and their rho, unused pair slots zero. */
+#define CARRY_HEAD 6
+
+size_t ev_newton_carry_size(const ev_newton *w)
+{
+    return CARRY_HEAD + ev_sparse_nnz(w->K) + w->k * w->m + w->k * w->k + (size_t)w->qn.memory * (2 * w->n + 1);
+}
+
+void ev_newton_carry_save(const ev_newton *w, double *buf)
+{
+    const size_t nnz = ev_sparse_nnz(w->K), n = w->n, mem = (size_t)w->qn.memory;
+    double *b = buf;
+    *b++ = w->have_factor;
+    *b++ = w->refresh;
+    *b++ = w->floor;
+    *b++ = w->fmu;
+    *b++ = w->mu;
+    *b++ = w->qn.count;
+    memcpy(b, ev_sparse_values(w->K), nnz * sizeof *b);
+    b += nnz;
+    memcpy(b, w->B, w->k * w->m * sizeof *b);
+    b += w->k * w->m;
+    memcpy(b, w->D, w->k * w->k * sizeof *b);
+    b += w->k * w->k;
+    memset(b, 0, mem * (2 * n + 1) * sizeof *b);
+    for (int a = 0; a < w->qn.count; a++) {
+        const size_t j = (size_t)((w->qn.head + a) % w->qn.memory);
+        memcpy(b + 2 * n * (size_t)a, w->qn.s + j * n, n * sizeof *b);
+        memcpy(b + 2 * n * (size_t)a + n, w->qn.y + j * n, n * sizeof *b);
+        b[2 * n * mem + (size_t)a] = w->qn.rho[j];
+    }
+}
+
+int ev_newton_carry_load(ev_newton *w, const double *buf, size_t size)
+{
+    const size_t nnz = ev_sparse_nnz(w->K), n = w->n, mem = (size_t)w->qn.memory;
+    if (size != ev_newton_carry_size(w))
+        return ev_error_set(EV_EINVAL, "a Newton carry of %zu values, expected %zu", size, ev_newton_carry_size(w));
+    const double *b = buf;
+    const double hf = b[0], rf = b[1], cnt = b[5];
+    if (!(hf == 0 || hf == 1) || !(rf == 0 || rf == 1) || !(cnt >= 0 && cnt <= (double)mem && cnt == floor(cnt)) ||
+        !isfinite(b[2]) || !isfinite(b[3]) || !isfinite(b[4]))
+        return ev_error_set(EV_EINVAL, "a Newton carry with a bad header");
+    w->have_factor = (int)hf;
+    w->refresh = (int)rf;
+    w->floor = b[2];
+    w->fmu = b[3];
+    w->mu = b[4];
+    b += CARRY_HEAD;
+    memcpy(ev_sparse_values(w->K), b, nnz * sizeof *b);
+    b += nnz;
+    memcpy(w->B, b, w->k * w->m * sizeof *b);
+    b += w->k * w->m;
+    memcpy(w->D, b, w->k * w->k * sizeof *b);
+    b += w->k * w->k;
+    ev_qn_forget(&w->qn);
+    w->qn.count = (int)cnt;
+    for (int a = 0; a < w->qn.count; a++) {
+        memcpy(w->qn.s + (size_t)a * n, b + 2 * n * (size_t)a, n * sizeof *b);
+        memcpy(w->qn.y + (size_t)a * n, b + 2 * n * (size_t)a + n, n * sizeof *b);
+        w->qn.rho[a] = b[2 * n * mem + (size_t)a];
+    }
+    w->zcur = 0; /* the solves with B are made again with the new factor */
+    if (w->have_factor && ev_sparse_factor(w->K, w->fmu)) {
+        w->have_factor = 0;
+        return ev_error_set(EV_ENOCONV, "the kept Newton matrix of a carry does not factor");
+    }
+    return EV_OK;
+}
+
 void ev_newton_set_admissible(ev_newton *w, ev_newton_admissible adm) { w->adm = adm; }
 
 static int admissible(const ev_newton *w, const double *x, const double *xt, void *params)

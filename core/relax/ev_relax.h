@@ -32,6 +32,8 @@
 #include "ev_tissue.h"
 #include "ev_vae.h"
 
+#include <signal.h>
+
 enum ev_relax_model { EV_MODEL_VAE = 0, EV_MODEL_PROJECTED };
 enum ev_relax_control { EV_CONTROL_XI = 0, EV_CONTROL_P0, EV_CONTROL_GAMMA };
 
@@ -205,5 +207,38 @@ typedef void (*ev_relax_report)(void *ctx, const ev_sweep_row *row, int stalled,
  * are sorted into sweep order. */
 int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double refine_tol, ev_sweep *out,
                    ev_relax_report report, void *ctx);
+
+/* Checkpoints of a sweep. A checkpoint file (schema EV_RELAX_CKPT_SCHEMA,
+ * docs/relax3d.md) holds the rows finished so far and what the sweep needs
+ * to go on exactly: where it is (the next value, the bisection under way,
+ * the candidates settled), the state the next relaxation starts from, the
+ * perturbation stream and what the minimizer carries from one state to the
+ * next (ev_minimize_carry_size). It is written atomically: a temporary file
+ * beside path, fsync, rename (ev_h5out sync). */
+#define EV_RELAX_CKPT_SCHEMA "epivae-relax3d-checkpoint"
+#define EV_RELAX_CKPT_SCHEMA_VERSION 1
+typedef struct ev_relax_ckpt {
+    const char *path;   /* write checkpoints to this file; NULL: none */
+    const char *resume; /* NULL, or a checkpoint to go on from: of the same run (the same parameters,
+                         * relaxer state at the start, control, values and refine_tol; else EV_EINVAL) */
+    double interval;    /* seconds of wall time from one write to the next, written after the first
+                         * state finished that late (0: after every finished state) */
+    volatile sig_atomic_t *stop; /* NULL, or a flag (a signal handler sets it): once nonzero, the
+                         * relaxation under way stops at its next monitor check (every
+                         * EV_RELAX_COLLAPSE_EVERY iterations) or the sweep after the state it is
+                         * finishing; the checkpoint of the last finished state is written and
+                         * EV_EINTR returned. Nothing is written before the first state finished. */
+    int argc;           /* the command line of the run, for the checkpoint's provenance */
+    char **argv;
+} ev_relax_ckpt;
+
+/* ev_relax_sweep with checkpoints (ck NULL: exactly ev_relax_sweep). With
+ * ck->resume, out must be empty: it receives the checkpoint's rows, r the
+ * state saved, and the sweep goes on from there; the rows then end the same,
+ * bit for bit, as those of the sweep never stopped (report is called for
+ * the states still to do only). EV_EINTR when stopped (above), an I/O error
+ * of a checkpoint (message names the file), or as ev_relax_sweep. */
+int ev_relax_sweep_ckpt(ev_relax *r, int control, const double *values, int n, double refine_tol, ev_sweep *out,
+                        ev_relax_report report, void *ctx, const ev_relax_ckpt *ck);
 
 #endif

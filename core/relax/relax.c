@@ -161,6 +161,7 @@ static double shortest_side(const ev_relax *r, const double *x)
 static int collapse_monitor(const double *x, void *params)
 {
     ev_relax *r = params;
+    if (r->stop && *r->stop) return 1; /* asked to stop (ev_relax_minimize: EV_EINTR) */
     if (!(shortest_side(r, x) < EV_RELAX_COLLAPSED)) {
         r->collapse_strikes = 0;
         return 0;
@@ -477,6 +478,10 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
         return st;
     }
     ev_tissue_wrap(r->t);
+    if (why == EV_MIN_MONITORED && r->stop && *r->stop) {
+        *converged = 0;
+        return ev_error_set(EV_EINTR, "interrupted");
+    }
     if (why == EV_MIN_MONITORED && r->p.cusps && (st = ev_relax_resolve_cusps(r, converged, max_force, iterations, &why)))
         return st;
     if (stalled) *stalled = why;
@@ -584,38 +589,7 @@ int ev_relax_compatible(const ev_relax_params *p, const ev_sweep_row *row, int n
     return ev_sweep_max_dev(row->cell_p, nc, row->p0) <= p->threshold;
 }
 
-/* Secant predictor: the state after ev_relax_set_control (the newer row b
- * rescaled to the new box) is replaced by u = u_b + theta (u_b - u_a) in
- * box-reduced coordinates u = position / box (differences by minimum image),
- * and, in 3D, the height by eta = eta_b + theta (eta_b - eta_a) with
- * eta = h * (box area / N), the height relative to a volume-1 prism. */
-static void predict(ev_relax *r, const ev_sweep_row *a, const ev_sweep_row *b, double theta)
-{
-    ev_tissue *t = r->t;
-    const int nv = t->nv;
-    for (int layer = 0; layer < 2; layer++) {
-        double *pos = layer ? t->pos_basal : t->pos;
-        const double *pa = layer ? a->position_basal : a->position, *pb = layer ? b->position_basal : b->position;
-        if (!pos || !pa || !pb) continue;
-        for (int v = 0; v < nv; v++)
-            for (int k = 0; k < 2; k++) {
-                double ub = pb[2 * v + k] / b->box[k], ua = pa[2 * v + k] / a->box[k];
-                double du = ub - ua;
-                du -= nearbyint(du);
-                pos[2 * v + k] = (ub + theta * du) * t->box[k];
-            }
-    }
-    if (r->p.model == EV_MODEL_VAE) {
-        const int nc = t->nc;
-        double eb = b->height * b->box[0] * b->box[1] / nc, ea = a->height * a->box[0] * a->box[1] / nc;
-        double eta = eb + theta * (eb - ea);
-        if (eta > 0) t->height = eta * nc / ev_relax_box_area(t);
-    }
-    ev_tissue_wrap(t);
-}
-
-/* The lowest curvature at the minimizer's current point (ev_newton_lowest_mode on Kp). */
-static int lowest_mode(ev_relax *r, int iters, double *up, double *lo, double *sc)
+int ev_relax_lowest_mode(ev_relax *r, int iters, double *up, double *lo, double *sc)
 {
     ev_newton_hess hess = r->p.model == EV_MODEL_PROJECTED ? hess_projected : hess_vae;
     return ev_newton_lowest_mode(r->probe, hess, r, ev_minimize_x(r->min), iters, up, lo, sc);
@@ -625,172 +599,13 @@ int ev_relax_saddle_check(ev_relax *r)
 {
     if (r->p.method != EV_MIN_NEWTON || r->ncollapsed || !r->probe) return -1;
     double up, lo, sc;
-    int st = lowest_mode(r, 0, &up, &lo, &sc);
+    int st = ev_relax_lowest_mode(r, 0, &up, &lo, &sc);
     if (st == EV_ENOCONV) return 1;
     if (st) {
         ev_error_clear();
         return -1;
     }
     return lo < -EV_NEWTON_MU_FLOOR * sc * 1.5; /* the floor itself did not make it positive definite */
-}
-
-/* ev_relax_minimize with the iteration cap `cap` instead of params max_steps. */
-static int minimize_capped(ev_relax *r, long cap, int *conv, double *fmax, long *it, int *stalled)
-{
-    r->run_cap = cap;
-    int st = ev_relax_minimize(r, conv, fmax, it, stalled);
-    r->run_cap = 0;
-    return st;
-}
-
-/* Relax the current state with the critical budget (ev_relax.h "States at
- * the transition"): *status gets EV_STATUS_CRITICAL for a candidate (its
- * curvature in *curv), else the outcome of the whole relaxation. */
-static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stalled, int *status, double *curv)
-{
-    const long budget = r->p.critical_budget;
-    const int probe = r->p.method == EV_MIN_NEWTON && budget > 0 && budget < r->p.max_steps;
-    *curv = NAN;
-    int st = minimize_capped(r, probe ? budget : 0, conv, fmax, it, stalled);
-    if (st) return st;
-    if (probe && !*conv && !*stalled && *it >= budget) {
-        double up, lo, sc;
-        int s2 = lowest_mode(r, EV_RELAX_SOFT_ITERS, &up, &lo, &sc);
-        if (s2 && s2 != EV_ENOCONV) return s2;
-        *curv = s2 ? -INFINITY : up / sc; /* no shift up to 1e3 max|diag| factors: strongly indefinite */
-        if (*curv <= EV_RELAX_SOFT) {
-            *status = EV_STATUS_CRITICAL;
-            return EV_OK;
-        }
-        long it2;
-        st = minimize_capped(r, r->p.max_steps - *it, conv, fmax, &it2, stalled);
-        *it += it2;
-        if (st) return st;
-    }
-    *status = ev_sweep_status_of(*conv, r->ncollapsed);
-    return EV_OK;
-}
-
-/* Store the outcome of the relaxation just made in row and observe the state. */
-static int record(ev_relax *r, int control, double value, ev_sweep_row *row, int conv, double fmax, long it,
-                  int status, double curv)
-{
-    row->converged = conv;
-    row->max_force = fmax;
-    row->iterations = it;
-    row->collapsed_sides = r->ncollapsed;
-    row->status = status;
-    row->lowest_curvature = curv;
-    row->saddle = conv ? ev_relax_saddle_check(r) : -1;
-    r->cur_control = value;
-    return ev_relax_observe(r, control, value, row);
-}
-
-/* Relax at value and append the row; prev_a, prev_b (older, newer; may be
- * NULL) are the two previous relaxed states for the predictor. */
-static int step(ev_relax *r, int control, double value, int refined, ev_sweep *out, int *stalled,
-                const ev_sweep_row *prev_a, const ev_sweep_row *prev_b)
-{
-    const double from = r->cur_control;
-    int st = ev_relax_set_control(r, control, value);
-    if (st) return st;
-    if (prev_a && prev_b && r->p.predictor == EV_PREDICT_SECANT && !r->p.free_box &&
-        prev_b->control != prev_a->control)
-        predict(r, prev_a, prev_b, (value - prev_b->control) / (prev_b->control - prev_a->control));
-    if (r->p.perturb > 0 && (!r->p.perturb_once || r->nrelax == 0) && (st = ev_relax_perturb(r))) return st;
-    r->nrelax++;
-    int conv, status;
-    double fmax, curv;
-    long it;
-    if ((st = relax_state(r, &conv, &fmax, &it, stalled, &status, &curv))) return st;
-    ev_sweep_row *row = ev_sweep_append(out);
-    if (!row) return EV_ENOMEM;
-    row->refined = refined;
-    row->start_control = from;
-    return record(r, control, value, row, conv, fmax, it, status, curv);
-}
-
-/* 1 when row i of rows [lo, hi) (sweep order) sits at a crossing: the
- * nearest rows on either side that are not critical candidates differ in
- * compatibility (a candidate's own classification is not used: a state not
- * converged inside a compatible window would otherwise make a crossing of
- * its own). */
-static int at_crossing(const ev_relax *r, const ev_sweep *out, int lo, int hi, int i)
-{
-    const int nc = r->t->nc;
-    int a = i - 1, b = i + 1;
-    while (a >= lo && out->rows[a].status == EV_STATUS_CRITICAL) a--;
-    while (b < hi && out->rows[b].status == EV_STATUS_CRITICAL) b++;
-    if (a < lo || b >= hi) return 0;
-    return ev_relax_compatible(&r->p, &out->rows[a], nc) != ev_relax_compatible(&r->p, &out->rows[b], nc);
-}
-
-/* After the sweep: critical candidates away from a crossing are relaxed on
- * from where they stopped, to max_steps. */
-static int settle_candidates(ev_relax *r, int control, ev_sweep *out, int base, ev_relax_report report, void *ctx,
-                             int *done, int total)
-{
-    for (int i = base; i < out->n; i++) {
-        ev_sweep_row *row = &out->rows[i];
-        if (row->status != EV_STATUS_CRITICAL || at_crossing(r, out, base, out->n, i)) continue;
-        int st, conv, stalled = 0;
-        double fmax;
-        long it;
-        if ((st = ev_relax_restore(r, row)) || (st = ev_relax_set_control(r, control, row->control))) return st;
-        if ((st = minimize_capped(r, r->p.max_steps - row->iterations, &conv, &fmax, &it, &stalled))) return st;
-        if ((st = record(r, control, row->control, row, conv, fmax, row->iterations + it,
-                         ev_sweep_status_of(conv, r->ncollapsed), row->lowest_curvature)))
-            return st;
-        if (report) report(ctx, row, stalled, ++*done, total);
-    }
-    return EV_OK;
-}
-
-int ev_relax_sweep(ev_relax *r, int control, const double *values, int n, double refine_tol, ev_sweep *out,
-                   ev_relax_report report, void *ctx)
-{
-    int st, stalled = 0, done = 0;
-    int base = out->n;
-    int dir = (n > 1 && values[n - 1] < values[0]) ? -1 : 1;
-    int good = -1, restarted = 0; /* the last row that did not end with a collapsed side */
-    for (int i = 0; i < n; i++) {
-        const ev_sweep_row *pa = i >= 2 && !restarted ? &out->rows[out->n - 2] : NULL;
-        const ev_sweep_row *pb = i >= 2 && !restarted ? &out->rows[out->n - 1] : NULL;
-        if ((st = step(r, control, values[i], 0, out, &stalled, pa, pb))) return st;
-        if (report) report(ctx, &out->rows[out->n - 1], stalled, ++done, n);
-        /* a collapsed state has no force balance: the next one starts from the last state that had */
-        restarted = 0;
-        if (stalled != EV_MIN_MONITORED) good = out->n - 1;
-        else if (good >= 0 && i + 1 < n) {
-            if ((st = ev_relax_restore(r, &out->rows[good]))) return st;
-            restarted = 1;
-        }
-    }
-    if (refine_tol > 0) {
-        for (int i = base; i + 1 < base + n; i++) {
-            int c_lo = ev_relax_compatible(&r->p, &out->rows[i], r->t->nc);
-            if (c_lo == ev_relax_compatible(&r->p, &out->rows[i + 1], r->t->nc)) continue;
-            double lo = out->rows[i].control, hi = out->rows[i + 1].control;
-            int lo_row = i;
-            while (fabs(hi - lo) > refine_tol) {
-                double mid = 0.5 * (lo + hi);
-                if ((st = ev_relax_restore(r, &out->rows[lo_row]))) return st;
-                if ((st = step(r, control, mid, 1, out, &stalled, NULL, NULL))) return st;
-                int k = out->n - 1;
-                if (report) report(ctx, &out->rows[k], stalled, ++done, n);
-                if (ev_relax_compatible(&r->p, &out->rows[k], r->t->nc) == c_lo) {
-                    lo = mid;
-                    lo_row = k;
-                } else {
-                    hi = mid;
-                }
-            }
-        }
-        ev_sweep_sort(out, dir);
-    }
-    if ((st = settle_candidates(r, control, out, base, report, ctx, &done, n))) return st;
-    /* leave the state at the last sweep value */
-    return EV_OK;
 }
 
 /* Collapsed sides as vertices of degree 4: ev_relax_resolve_cusps (the
@@ -915,12 +730,13 @@ static int relax_contracted(ev_relax *r, int *list, int *n_io, long *iterations,
         sub->p0 = r->p0;
         sub->xi = r->xi;
         sub->depth = EV_RELAX_CUSP_DEPTH; /* no nested resolution: the list grows here instead */
+        sub->stop = r->stop;
         int conv = 0, why = 0, grew = 0;
         double fmax;
         long it = 0;
         int st = ev_relax_minimize(sub, &conv, &fmax, &it, &why);
         *iterations += it;
-        if (st == EV_ENOMEM) {
+        if (st == EV_ENOMEM || st == EV_EINTR) {
             ok = -st;
         } else if (!st) {
             for (int v = 0; v < t->nv; v++) {
@@ -1006,7 +822,7 @@ int ev_relax_resolve_cusps(ev_relax *r, int *converged, double *max_force, long 
         st = ev_relax_minimize(r, &conv, &fmax, &it, &why);
         r->depth--;
         *iterations += it;
-        if (st == EV_ENOMEM) goto done;
+        if (st == EV_ENOMEM || st == EV_EINTR) goto done;
         if (st) { /* e.g. the height became non-positive: not resolved */
             ev_error_clear();
             st = EV_OK;

@@ -9,6 +9,7 @@
 #include "ev_relax.h"
 
 #include <gsl/gsl_rng.h>
+#include <signal.h>
 
 struct ev_relax {
     ev_relax_params p;
@@ -41,6 +42,8 @@ struct ev_relax {
     int depth;           /* cusps: 0 for the caller's relaxer, k for one made on k nested contractions */
     int ncollapsed;      /* sides of zero length in the last relaxed state (ev_relax_minimize) */
     long run_cap;        /* > 0: the iteration cap of the next ev_relax_minimize instead of p.max_steps */
+    volatile sig_atomic_t *stop; /* NULL, or a flag: nonzero stops a run at its next monitor check and
+                          * ev_relax_minimize returns EV_EINTR (ev_relax_ckpt stop) */
 };
 
 /* Box area of t. */
@@ -58,6 +61,10 @@ int ev_relax_gradient(ev_relax *r, double *f, double *g);
  * unknowns, ev_newton.h). With free_box it leaves t's box at the one of x.
  * EV_OK or the energy's error. */
 int ev_relax_eval(ev_relax *r, const double *x, double *f, double *g, double *B, double *D);
+
+/* The lowest curvature at the minimizer's current point: ev_newton_lowest_mode
+ * on Kp with r->probe (newton relaxers only), arguments as there. */
+int ev_relax_lowest_mode(ev_relax *r, int iters, double *up, double *lo, double *sc);
 
 /* After a run stopped because a side collapsed (stalled == EV_MIN_MONITORED),
  * with r->p.cusps: contract the collapsed sides, relax the contracted tissue,

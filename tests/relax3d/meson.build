@@ -12,3 +12,5 @@ test('test_critical', find_program('test_critical.sh'), env : test_env, suite : 
      depends : [relax3d_exe, epivae_generate, epivae_analyze], timeout : 300)
 test('test_cusp_cascade', find_program('test_cusp_cascade.sh'), env : test_env, suite : 'relax3d',
      depends : [relax3d_exe, epivae_generate], timeout : 120)
+test('test_checkpoint', find_program('test_checkpoint.sh'), env : test_env, suite : 'relax3d',
+     depends : [relax3d_exe, epivae_generate], timeout : 300)
