@@ -37,7 +37,9 @@ die() { echo "FAIL: $*"; exit 1; }
 [ "$(id -u)" = 0 ] || die "run as root (it installs packages and starts daemons)"
 [ -x "$BUILD/relax3d/epivae-relax3d" ] || die "no tools in $BUILD (meson setup build && ninja -C build)"
 command -v snakemake >/dev/null 2>&1 || die "snakemake not installed"
-export USER=root # Snakemake's Slurm executor reads $USER (not set under some test runners)
+# Snakemake 7.21's Slurm executor reads $USER and stops with a KeyError where it is unset (CI, a
+# container, cron); the Snakefile sets it too
+export USER=${USER:-$(id -un)}
 
 # ---------------------------------------------------------------- state, cleanup
 T=$(mktemp -d "${TMPDIR:-/tmp}/epivae-slurm.XXXXXX")
