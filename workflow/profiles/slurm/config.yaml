@@ -18,10 +18,12 @@ default-resources:
   - cpus_per_task=1
 #  - slurm_partition=compute
 #  - slurm_account=myproject
-# A sweep and the analysis of its output run as one Slurm job (one job costs ~5 s beyond its
-# command: Snakemake starts twice in it). Small configurations on few nodes gain a little more
-# from --group-components sweep=4 --cores 1 (four such pairs in series on one CPU); not here, as
-# it would run four of the paper's long sweeps in series. Numbers: docs/workflow.md.
+# A sweep and the analysis of its output run as one Slurm job (group `sweep`); the figures, tables
+# and values run where Snakemake runs (localrules in the Snakefile). A Slurm job costs 5-15 s
+# beyond its command (submission, scheduling, Snakemake started twice in it, the status polls).
+# Few nodes and small sweeps (the quick configuration) gain from fewer, longer jobs: one job per
+# tissue with `--groups` that also holds generate=sweep, or --group-components sweep=N --cores 1;
+# not here, as they run a tissue's sweeps in series (numbers: docs/workflow.md).
 groups:
   - p0_sweep=sweep
   - xi_sweep=sweep
