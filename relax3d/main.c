@@ -71,11 +71,19 @@ static void usage(FILE *f)
             "                          of every relaxation (default 1.25; 0 = off)\n"
             "Other:\n"
             "  -o, --output FILE|-     output sweep file (required; - = stdout, refused when it is a terminal)\n"
+            "  --checkpoint FILE       write the finished states and what the sweep needs to go on to FILE (atomically),\n"
+            "                          every --checkpoint-interval and on SIGTERM/SIGINT (then exit 143/130); removed\n"
+            "                          once the output is written\n"
+            "  --checkpoint-interval S seconds between two checkpoints (default " STR(CK_INTERVAL) "; 0 = after every state)\n"
+            "  --resume FILE           go on from the checkpoint FILE of this same command: the output is the same,\n"
+            "                          byte for byte, as that of the run never stopped\n"
             "  --progress | --quiet    force / silence progress on stderr (warnings are always printed)\n"
             "  -h, --help, --version\n"
             "Long options take --opt=value or --opt value and any unique prefix; -- ends the options.\n",
             prog);
 }
+
+#define CK_INTERVAL 60 /* seconds */
 
 typedef struct report_ctx {
     ev_progress prog;
@@ -83,6 +91,7 @@ typedef struct report_ctx {
     double ftol;
     long max_steps;
     int cusps;          /* collapsed sides are resolved (rp.cusps and a model that supports it) */
+    long stop_after;    /* test hook EPIVAE_STOP_AFTER=N: SIGTERM to itself after the N-th finished state */
 } report_ctx;
 
 
@@ -116,12 +125,42 @@ static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, i
     snprintf(extra, sizeof extra, "%s=%.6g <p>=%.8f it=%ld%s", c->cname, row->control, row->mean_p, row->iterations,
              row->refined ? " (refine)" : "");
     ev_progress_update(&c->prog, "relax3d", done > total ? total : done, total, extra);
+    if (c->stop_after > 0 && done == c->stop_after) raise(SIGTERM);
 }
+
+/* With --checkpoint the sweep stops itself and writes its checkpoint (ev_relax_ckpt stop), also at
+ * a repeated SIGTERM (a batch system may send one to every process of a job); else, or at a second
+ * SIGINT, the run ends here. */
+static volatile sig_atomic_t got_signal, defer_signal;
 
 static void on_signal(int sig)
 {
+    if (defer_signal && (!got_signal || sig == SIGTERM)) {
+        if (!got_signal) got_signal = sig;
+        return;
+    }
     ev_h5out_unlink_pending();
     _exit(sig == SIGINT ? EV_EXIT_SIGINT : EV_EXIT_SIGTERM);
+}
+
+/* argv without the options of checkpoints (NAME VALUE or NAME=VALUE): the output's provenance is
+ * that of the run as if never stopped. Returns the new argc. */
+static int drop_checkpoint_options(int argc, char **argv)
+{
+    static const char *const names[] = {"--checkpoint", "--checkpoint-interval", "--resume"};
+    int k = 0;
+    for (int i = 0; i < argc; i++) {
+        int drop = 0;
+        for (size_t j = 0; j < sizeof names / sizeof names[0] && !drop; j++) {
+            size_t l = strlen(names[j]);
+            if (strcmp(argv[i], names[j]) == 0) drop = 2;
+            else if (strncmp(argv[i], names[j], l) == 0 && argv[i][l] == '=') drop = 1;
+        }
+        if (drop == 2 && i + 1 < argc) i++;
+        if (!drop) argv[k++] = argv[i];
+    }
+    argv[k] = NULL;
+    return k;
 }
 
 static int write_group_tissue(hid_t file, const char *name, const ev_tissue *t)
@@ -139,7 +178,7 @@ static int write_group_tissue(hid_t file, const char *name, const ev_tissue *t)
 enum {
     O_MODEL = 256, O_ASYM, O_GENERAL, O_S0, O_GAMMA, O_KV, O_KA, O_KH, O_H0, O_KP, O_L0, O_XI, O_XISW, O_P0SW,
     O_GSW, O_FREE, O_REFINE, O_THRESH, O_PERTURB, O_SEED, O_MIN, O_FTOL, O_MAXS, O_DT, O_DTMAX, O_PONCE, O_DTS,
-    O_PRED, O_CUSPS, O_CRIT
+    O_PRED, O_CUSPS, O_CRIT, O_CKPT, O_CKINT, O_RESUME
 };
 
 static const ev_cli_opt opts[] = {
@@ -153,6 +192,7 @@ static const ev_cli_opt opts[] = {
     {"ftol", 1, O_FTOL},           {"max-steps", 1, O_MAXS},       {"dt", 1, O_DT},
     {"dt-max", 1, O_DTMAX},        {"perturb-once", 0, O_PONCE},   {"dt-stiffness", 1, O_DTS},
     {"predictor", 1, O_PRED},      {"cusps", 1, O_CUSPS},          {"critical-budget", 1, O_CRIT},
+    {"checkpoint", 1, O_CKPT},     {"checkpoint-interval", 1, O_CKINT}, {"resume", 1, O_RESUME},
     {NULL, 0, 0}};
 
 /* The options as given (NAN / -1: not given). */
@@ -166,6 +206,8 @@ typedef struct args {
     double a, b; /* sweep from a to b in nsweep values */
     int control, nsweeps, method; /* method -1: auto */
     int method_auto;              /* --minimizer auto (or none) was given */
+    const char *ck_path, *resume; /* --checkpoint, --resume (NULL: not given) */
+    double ck_interval;           /* --checkpoint-interval [s] */
 } args;
 
 static void on_option(void *ctx, int c, const char *opt, const char *arg)
@@ -224,6 +266,9 @@ static void on_option(void *ctx, int c, const char *opt, const char *arg)
     case O_MAXS: g->max_steps = ev_opt_long(prog, opt, arg, 1, 1000000000000L); break;
     case O_DT: g->dt = ev_opt_positive(prog, opt, arg); break;
     case O_DTMAX: g->dt_max = ev_opt_positive(prog, opt, arg); break;
+    case O_CKPT: g->ck_path = arg; break;
+    case O_CKINT: g->ck_interval = ev_opt_nonnegative(prog, opt, arg); break;
+    case O_RESUME: g->resume = arg; break;
     }
 }
 
@@ -233,7 +278,7 @@ static void args_default(args *g)
                 .kV = 100.0, .kA = 100.0, .kh = 0.0, .h0 = 1.0, .kP = 0.0, .L0 = NAN, .dt_stiff = NAN,
                 .xi = NAN, .refine = 0.0, .threshold = 1e-6, .perturb = 0.0, .ftol = NAN, .dt = NAN,
                 .dt_max = NAN, .seed = 1, .max_steps = -1, .critical_budget = -1, .a = NAN, .b = NAN,
-                .control = -1, .method = -1};
+                .control = -1, .method = -1, .ck_interval = CK_INTERVAL};
 }
 
 /* The combinations of options that make no run: usage errors. */
@@ -244,6 +289,8 @@ static void check_args(args *g, const ev_cli *cli, int first, int argc, char **a
     g->input = argv[first];
     if (!cli->output) ev_usage_error(prog, "no output given (-o FILE, or -o - for stdout)");
     ev_cli_check_output(cli);
+    if ((g->ck_path && strcmp(g->ck_path, "-") == 0) || (g->resume && strcmp(g->resume, "-") == 0))
+        ev_usage_error(prog, "--checkpoint and --resume need a file, not -");
     if (g->nsweeps > 1) ev_usage_error(prog, "give one sweep only (--xi-sweep, --p0-sweep or --gamma-sweep)");
     if (g->nsweeps == 0) {
         if (!isfinite(g->xi))
@@ -502,6 +549,7 @@ int main(int argc, char **argv)
 
     gsl_set_error_handler_off();
     ev_h5_init();
+    defer_signal = g.ck_path != NULL;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
 
@@ -522,17 +570,31 @@ int main(int argc, char **argv)
 
     const int cusps_on = g.cusps && (proj || (!g.asym && !g.general && !g.free_box));
     report_ctx rc = {.cname = cname, .ftol = g.ftol, .max_steps = g.max_steps, .cusps = cusps_on};
+    const char *hook = getenv("EPIVAE_STOP_AFTER");
+    if (hook) rc.stop_after = atol(hook);
     ev_progress_init(&rc.prog, cli.progress, cli.quiet);
     double t0 = ev_wall_time();
-    int st = ev_relax_sweep(r, g.control, values, (int)g.nsweep, g.refine, sw, report, &rc);
+    ev_relax_ckpt ck = {.path = g.ck_path, .resume = g.resume, .interval = g.ck_interval, .stop = &got_signal,
+                        .argc = cli.argc, .argv = cli.argv};
+    int st = ev_relax_sweep_ckpt(r, g.control, values, (int)g.nsweep, g.refine, sw, report, &rc,
+                                 g.ck_path || g.resume ? &ck : NULL);
+    defer_signal = 0;
     ev_progress_end(&rc.prog);
+    if (st == EV_EINTR || got_signal) {
+        fprintf(stderr, "%s: interrupted by signal %d%s%s\n", prog, (int)got_signal, st == EV_EINTR ? "; " : "",
+                st == EV_EINTR ? ev_error_message() : "");
+        exit_code = got_signal == SIGINT ? EV_EXIT_SIGINT : EV_EXIT_SIGTERM;
+        goto done;
+    }
     if (st) goto fail;
     int ncount[4], nsaddle;
     summarize(&g, sw, cname, cli.quiet, ev_wall_time() - t0, ncount, &nsaddle);
+    cli.argc = drop_checkpoint_options(cli.argc, cli.argv); /* provenance of the run as if never stopped */
     if ((st = write_output(cli.output, &cli, &eff, &g, &rp, sw, t, cname, cusps_on, ncount, nsaddle))) {
         ev_error_prefix(st, "%s", strcmp(cli.output, "-") == 0 ? "<stdout>" : cli.output);
         goto fail;
     }
+    if (g.ck_path) unlink(g.ck_path);
     goto done;
 fail:
     ev_report_error(prog);

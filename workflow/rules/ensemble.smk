@@ -49,6 +49,10 @@ def ensemble_targets():
     return [f"{RES}/ensemble.tsv", PAGE, f"{FIG}/ensemble_q_vs_d.png", f"{FIG}/ensemble_q_star_vs_N.png"]
 
 
+# the tables, page and figures take seconds: they run where Snakemake runs, also with the Slurm profile
+localrules: ensemble_level, ensemble_table, ensemble_report
+
+
 rule ensemble_generate:
     input: tool=tool(GEN)
     output: temp(f"{RES}/tissues/{{level}}_N{{n}}_s{{seed}}.h5")
@@ -71,7 +75,7 @@ rule ensemble_p0_sweep:
         opts=lambda wc: (f"--p0-sweep {cfg('p0_sweep', 'range')} "
                          f"--refine {cfg('p0_sweep', 'refine')} {proj_opts()}")
     resources: **res("sweep")
-    shell: "{RELAX} {input.data} --model projected {params.opts} --progress -o {output} 2> {log}"
+    shell: sweep_shell("projected")
 
 
 rule ensemble_sample:
