@@ -137,9 +137,14 @@ if paper:
             if key not in pv:
                 continue
             m, s = num(r, key + "_mean"), num(r, key + "_sd")
-            z = (pv[key] - m) / s if s > 0 else math.nan
-            verdict = "yes" if math.isfinite(z) and abs(z) <= 2 else ("no" if math.isfinite(z) else "—")
-            w(f"| {l} | {name} | {pv[key]} | {m:.4f} ± {s:.4f} | {z:+.1f} | {verdict} |")
+            if not (math.isfinite(m) and s >= 0):
+                z, zs, verdict = math.nan, "—", "—"
+            elif s > 0:
+                z = (pv[key] - m) / s
+                zs, verdict = f"{z:+.1f}", "yes" if abs(z) <= 2 else "no"
+            else:  # every sample at the mean
+                zs, verdict = ("0", "yes") if pv[key] == m else ("∞ (sd 0)", "no")
+            w(f"| {l} | {name} | {pv[key]} | {m:.4f} ± {s:.4f} | {zs} | {verdict} |")
     if not any(int(r["N"]) == 1024 for r in rows):
         w("")
         w("No N = 1024 ensemble in this configuration: the comparison needs `workflow/config/ensemble.yaml`.")
