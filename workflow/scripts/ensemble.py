@@ -116,8 +116,9 @@ for n in sizes:
     for l in levels:
         for r in (r for r in rows if r["level"] == l and int(r["N"]) == n):
             qf = num(r, "q_star_quadfree_mean")
-            qfs = (f"{qf:.4f} ± {num(r, 'q_star_quadfree_sd'):.4f} ({int(num(r, 'n_quadfree'))})"
-                   if math.isfinite(qf) else f"— ({int(num(r, 'n_quadfree'))})")
+            qsd = num(r, "q_star_quadfree_sd")
+            qfs = (f"{qf:.4f}" + (f" ± {qsd:.4f}" if math.isfinite(qsd) else "") if math.isfinite(qf) else "—")
+            qfs += f" ({int(num(r, 'n_quadfree'))})"
             w(f"| {l} | {n} | {int(num(r, 'n_samples'))} | {pm(r, 'd', 3)} | {pm(r, 'q_min')} | {pm(r, 'q_star')} | "
               f"{num(r, 'frac_quads'):.2f} | {qfs} | {int(num(r, 'n_critical'))} | {int(num(r, 'n_capped'))} |")
 w("")
