@@ -141,7 +141,7 @@ def save(fig, out):
     if d:
         os.makedirs(d, exist_ok=True)
     fig.savefig(out + ".png", dpi=150, bbox_inches="tight")
-    fig.savefig(out + ".pdf", bbox_inches="tight")
+    fig.savefig(out + ".pdf", bbox_inches="tight", metadata={"CreationDate": None})  # same data, same bytes
     plt.close(fig)
     print(f"wrote {out}.png, {out}.pdf")
 
