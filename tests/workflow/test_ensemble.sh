@@ -7,13 +7,7 @@
 # lacks a sample redoes that sample alone.
 # Environment: EPIVAE_BUILD (build folder), EPIVAE_SOURCE (source tree). Exit 77 = skipped.
 set -eu
-SRC=${EPIVAE_SOURCE:?EPIVAE_SOURCE not set}
-BUILD=${EPIVAE_BUILD:?EPIVAE_BUILD not set}
-command -v snakemake >/dev/null 2>&1 || { echo "snakemake not installed: skipped"; exit 77; }
-/usr/bin/python3 -c "import h5py, matplotlib" 2>/dev/null || { echo "h5py/matplotlib missing: skipped"; exit 77; }
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/epivae-ens.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
+tag=ens; . "$(dirname "$0")/lib.sh"
 run() {
   snakemake -s "$SRC/workflow/Snakefile" --configfile "$SRC/workflow/config/ensemble-quick.yaml" \
     --config bin="$BUILD" keep=kept 'ensemble={levels: [d0.437, d0.213], sizes: [36], samples: 2, protocol: {melt_time: 20, relax_time: 20}}' \
@@ -60,7 +54,7 @@ grep -q "Nothing to be done" dry.log || { cat dry.log; echo "FAIL: a finished ru
 rm -rf results figures
 run -n > dry2.log 2>&1 || { cat dry2.log; exit 1; }
 grep -qE "^rule ensemble_(generate|p0_sweep|sample):" dry2.log && { cat dry2.log; echo "FAIL: the kept samples should not be redone"; exit 1; }
-grep -q "^rule ensemble_level:" dry2.log || { cat dry2.log; echo "FAIL: the table should be made again from the kept samples"; exit 1; }
+grep -qE "^(local)?rule ensemble_level:" dry2.log || { cat dry2.log; echo "FAIL: the table should be made again from the kept samples"; exit 1; }
 rm kept/d0.213_N36_s2.h5
 run -n > dry3.log 2>&1 || { cat dry3.log; exit 1; }
 n_gen=$(grep -c "^rule ensemble_generate:" dry3.log || true)

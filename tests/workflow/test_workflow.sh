@@ -5,13 +5,7 @@
 # sweep parameter redoes the sweep and what depends on it, not the tissue).
 # Environment: EPIVAE_BUILD (build folder), EPIVAE_SOURCE (source tree). Exit 77 = skipped.
 set -eu
-SRC=${EPIVAE_SOURCE:?EPIVAE_SOURCE not set}
-BUILD=${EPIVAE_BUILD:?EPIVAE_BUILD not set}
-command -v snakemake >/dev/null 2>&1 || { echo "snakemake not installed: skipped"; exit 77; }
-/usr/bin/python3 -c "import h5py, matplotlib" 2>/dev/null || { echo "h5py/matplotlib missing: skipped"; exit 77; }
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/epivae-wf.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-cd "$tmp"
+tag=wf; . "$(dirname "$0")/lib.sh"
 fig=figures/figS2_shape_index
 run() {
   snakemake -s "$SRC/workflow/Snakefile" --configfile "$SRC/tests/workflow/tiny.yaml" \
