@@ -10,19 +10,17 @@
 #include "ev_sweep.h"
 #include "ev_sweep_io.h"
 
-/* core/sparse, core/minimize */
-#include "ev_sparse.h"
+/* core/minimize: the methods' common interface (the sparse factorization, L-BFGS and Newton
+ * behind it are the solvers' internals: ev_sparse.h, ev_lbfgs.h, ev_newton.h, not installed) */
 #include "ev_objective.h"
 #include "ev_minimize.h"
-#include "ev_lbfgs.h"
-#include "ev_newton.h"
 
 /* core/model: the energies */
 #include "ev_ape.h"
 #include "ev_prism.h"
 #include "ev_vae.h"
 #include "ev_projected.h"
-#include "ev_hessian.h"
+/* ev_hessian.h (the sparse Hessians behind Newton) is the solvers' internal too */
 
 /* core/generate */
 #include "ev_ou.h"

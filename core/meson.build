@@ -22,17 +22,15 @@ epivae_lib = library('epivae',
   install : true)
 
 # The public headers, installed under include/epivae/: epivae.h and every header it includes
-# (ev_modules.h, each layer's ev_*.h, the generated ev_version.h). The *_impl.h files and
-# minimize/qn_pairs.h are the solvers' internals and stay private.
+# (ev_modules.h, each layer's ev_*.h, the generated ev_version.h). The solvers' internals stay
+# private: the sparse factorization, L-BFGS, Newton, the Hessians, the *_impl.h files, qn_pairs.h.
 install_headers('epivae.h', 'ev_modules.h', ev_version_h,
   files('base/ev_error.h', 'base/ev_cpu.h', 'base/ev_cli.h',
         'mesh/ev_tissue.h', 'mesh/ev_geom.h', 'mesh/ev_t1.h',
         'io/ev_h5.h', 'io/ev_tissue_io.h', 'io/ev_sweep.h', 'io/ev_sweep_io.h',
-        'sparse/ev_sparse.h',
-        'minimize/ev_objective.h', 'minimize/ev_minimize.h', 'minimize/ev_lbfgs.h',
-        'minimize/ev_newton.h',
+        'minimize/ev_objective.h', 'minimize/ev_minimize.h',
         'model/ev_ape.h', 'model/ev_prism.h', 'model/ev_vae.h', 'model/ev_projected.h',
-        'model/ev_hessian.h', 'model/ev_theory.h',
+        'model/ev_theory.h',
         'generate/ev_ou.h', 'generate/ev_integrate.h', 'generate/ev_integrate_io.h',
         'generate/ev_target.h', 'generate/ev_generate_io.h',
         'relax/ev_relax.h',

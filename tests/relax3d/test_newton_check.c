@@ -11,6 +11,7 @@
  * x[0] > 0.5 ends the run there, not converged, with ev_minimize_stalled =
  * EV_MIN_MONITORED, and is called every `every` iterations only. */
 #include "epivae.h"
+#include "ev_sparse.h"
 #include "../ev_test.h"
 
 #include <string.h>
