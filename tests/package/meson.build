@@ -13,6 +13,8 @@ install_env.set('EPIVAE_MANDIR', get_option('mandir'))
 install_env.set('EPIVAE_DATADIR', get_option('datadir'))
 install_env.set('EPIVAE_CC', ' '.join(cc.cmd_array()))
 install_env.set('EPIVAE_HELP2MAN', help2man.found() ? 'yes' : 'no')
+# a sanitized library needs its runtime in the program built against it
+install_env.set('EPIVAE_SANITIZE', get_option('b_sanitize'))
 test('install', find_program('sh'),
   args : [files('test_install.sh')],
   env : install_env, suite : 'package', timeout : 300)

@@ -9,6 +9,8 @@ B=${EPIVAE_BUILD:?}; SRC=${EPIVAE_SOURCE:?}; VER=${EPIVAE_VERSION:?}
 PREFIX=${EPIVAE_PREFIX:?}; LIBDIR=${EPIVAE_LIBDIR:?}; INCDIR=${EPIVAE_INCLUDEDIR:?}
 BINDIR=${EPIVAE_BINDIR:?}; MANDIR=${EPIVAE_MANDIR:?}; DATADIR=${EPIVAE_DATADIR:?}
 CC=${EPIVAE_CC:-cc}; HELP2MAN=${EPIVAE_HELP2MAN:-no}
+# built with -Db_sanitize=...: the program links the same runtime, first (as meson's own targets do)
+case ${EPIVAE_SANITIZE:-none} in none|'') ;; *) CC="$CC -fsanitize=$EPIVAE_SANITIZE" ;; esac
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 D=$W/root
 fail() { echo "FAIL: $*"; exit 1; }
