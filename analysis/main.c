@@ -259,6 +259,7 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
     TRY(ev_atable_int(s, "n_collapsed", r->n_collapsed));
     TRY(ev_atable_int(s, "n_critical", r->n_critical));
     TRY(ev_atable_int(s, "n_capped", r->n_capped));
+    TRY(ev_atable_int(s, "n_decided_incompatible", r->n_decided));
     TRY(ev_atable_num(s, "q_min", r->q_min));
     TRY(ev_atable_num(s, "q_min_control", r->q_min_control));
     TRY(ev_atable_num(s, "q_min_p0", r->q_min_p0));
@@ -267,6 +268,7 @@ static int add_sweep(ev_atable_section *s, const ev_sweep_analysis_data *d, cons
     TRY(ev_atable_num(s, "q_star_lower", r->q_star_lower));
     TRY(ev_atable_num(s, "q_star_err", r->q_star_err));
     TRY(ev_atable_num(s, "q_star_extrap", r->q_star_extrap));
+    TRY(ev_atable_num(s, "q_star_bound", r->q_star_bound));
     TRY(ev_atable_int(s, "q_star_row", r->q_star_row));
     TRY(ev_atable_int(s, "q_star_isolated", r->n_isolated));
     TRY(ev_atable_num(s, "q_star_threshold_div10", r->q_star_thr_lo));
@@ -436,7 +438,7 @@ done:
 
 static const char *const table_num_cols[] = {
     "nc", "d", "mean_n", "psi6_global", "n_rows", "S0", "gamma", "free_box", "q_min", "q_min_control",
-    "q_star", "q_star_lower", "q_star_err", "q_star_extrap", "xi_star", "S0_star", "xi_minus", "xi_minus_est",
+    "q_star", "q_star_lower", "q_star_err", "q_star_extrap", "q_star_bound", "xi_star", "S0_star", "xi_minus", "xi_minus_est",
     "xi_minus_err", "xi_plus", "xi_plus_est", "xi_plus_err", "theory_xi_minus_qref", "theory_xi_plus_qref",
     "theory_xi_minus_q6", "theory_xi_plus_q6", "n_unconverged", "sk_peak_k", "shape_mean"};
 static const char *const table_str_cols[] = {"file", "schema", "model", "control"};

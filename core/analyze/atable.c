@@ -444,6 +444,7 @@ static const col_desc col_descs[] = {
     {"files", "q_star_lower", "1", "p0 of the step below q*", 0},
     {"files", "q_star_err", "1", "bracket width of q*", 0},
     {"files", "q_star_extrap", "1", "zero of the line through dev_max of the two steps below q*", 0},
+    {"files", "q_star_bound", "1", "max over the cells of q_n = (4 n tan(pi/n))^(1/2): q* >= this bound", 0},
     {"files", "xi_star", "1", "xi* = q_ref/4", 0},
     {"files", "S0_star", "1", "S0* = 3 2^(-1/3) q_ref^(2/3)", 0},
     {"files", "xi_minus", "1", "first compatible xi of the longest compatible run", 0},

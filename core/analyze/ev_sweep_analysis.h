@@ -18,7 +18,10 @@
  * Classification of a converged step i (status 0 or 1; critical steps,
  * status 2, and capped ones, status 3, are never classified: they are
  * counted, and a critical step only lies inside the bracket of a crossing,
- * never at q_min, q* or a window edge):
+ * never at q_min, q* or a window edge; the one exception: an unconverged
+ * step whose compatibility solve failed, decision 0, is incompatible by
+ * that decision and may end the bracket of q* or of a window edge on its
+ * incompatible side):
  *   dev_mean[i] = |<p> - p0|, dev_max[i] = max_k |p_k - p0|;
  *   compatible = all_match <=> dev_max <= threshold (every cell matches p0:
  *   the paper's criterion and the relaxer's, ev_relax_compatible).
@@ -49,6 +52,8 @@ typedef struct ev_sweep_analysis_data {
     double *height, *max_force, *w; /* [n] or NULL */
     int *refined;             /* [n] or NULL */
     int *status;              /* [n] 0 converged, 1 with collapsed sides, 2 critical, 3 capped */
+    int *decision;            /* [n] or NULL (files before 0.6.0): the relaxer's compatibility solve, 1 reached,
+                               * 0 not reached (an unconverged row decided incompatible), -1 not made */
     double threshold, refine; /* the relaxer's (attributes; NAN when absent) */
     char compatibility[64];   /* the relaxer's criterion (attribute) or "" */
     int *collapsed_sides;     /* [n] or NULL (files before 0.4.0) */
@@ -70,6 +75,7 @@ typedef struct ev_sweep_analysis_result {
     int n, n_unconverged, n_compatible, n_all_match, n_refined;
     int n_collapsed;          /* converged states with sides at zero length (resolved cusps) */
     int n_critical, n_capped; /* not converged: critical (at a crossing), capped (a defect) */
+    int n_decided;            /* not converged, decided incompatible (decision 0) */
     double *dev_mean, *dev_max; /* [n] */
     int *cls;                   /* [n] 1 compatible, 0 incompatible, -1 unconverged */
     int *all_match;             /* [n] 1/0, -1 unconverged */
@@ -80,11 +86,15 @@ typedef struct ev_sweep_analysis_result {
 
     /* q*: the lowest p0 of the run of all_match steps that reaches the top
      * of the p0 range. q_star = that p0, q_star_lower = p0 of the converged
-     * step just below (NAN if none: q* not bracketed), q_star_err =
-     * q_star - q_star_lower; q_star_extrap = zero of the straight line
-     * through dev_max of the two steps below (NAN unless it lies between
-     * q_star_lower and one bracket width above q_star). n_isolated: all_match steps below the run (noise warning). */
-    double q_star, q_star_lower, q_star_err, q_star_extrap;
+     * or decided incompatible step just below (NAN if none: q* not
+     * bracketed), q_star_err = q_star - q_star_lower; q_star_extrap = zero
+     * of the straight line through dev_max of the two steps below (both
+     * converged; NAN unless it lies between q_star_lower and one bracket
+     * width above q_star). n_isolated: all_match steps below the run (noise
+     * warning). q_star_bound = max over the cells of q_(n_k) (ev_theory_qn,
+     * n_k the cell's sides in /input; NAN without it): no cell of a
+     * compatible state beats its regular polygon, so q* >= q_star_bound. */
+    double q_star, q_star_lower, q_star_err, q_star_extrap, q_star_bound;
     int q_star_row, n_isolated;
     double q_star_thr_lo, q_star_thr_hi; /* q* with threshold /10 and *10 */
 

@@ -31,6 +31,7 @@ void ev_sweep_analysis_data_free(ev_sweep_analysis_data *d)
     free(d->refined);
     free(d->collapsed_sides);
     free(d->status);
+    free(d->decision);
     free(d->iterations);
     ev_tissue_free(d->input);
     free(d);
@@ -173,6 +174,21 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
                               d->converged[i]);
             goto fail;
         }
+    if (ev_h5_exists(f, "sweep/decision")) {
+        int64_t *raw = NULL;
+        if ((st = ev_h5_read_int64(f, "sweep/decision", 1, dims, &raw))) goto fail;
+        d->decision = malloc(((size_t)n + 1) * sizeof *d->decision);
+        for (int i = 0; i < n && d->decision && !st; i++) {
+            if (dims[0] != (hsize_t)n || raw[i] < -1 || raw[i] > 1 || (raw[i] == 0 && d->converged[i]))
+                st = ev_error_set(EV_EFORMAT, "dataset /sweep/decision row %d is %lld (expected -1, 1, or 0 on an "
+                                  "unconverged row, one per row of /sweep/control)", i,
+                                  dims[0] == (hsize_t)n ? (long long)raw[i] : -2LL);
+            else d->decision[i] = (int)raw[i];
+        }
+        free(raw);
+        if (!d->decision && !st) st = ev_error_set(EV_ENOMEM, "out of memory");
+        if (st) goto fail;
+    }
     for (int i = 0; i < n; i++) {
         if (!isfinite(d->control[i]) || !isfinite(d->p0[i])) {
             st = ev_error_set(EV_EFORMAT, "/sweep/control or /sweep/p0 row %d is not finite", i);
@@ -250,7 +266,14 @@ static double row_dev_max(const ev_sweep_analysis_data *d, int i)
     return ev_sweep_max_dev(d->cell_p + (size_t)i * d->nc, d->nc, d->p0[i]);
 }
 
-/* Row indices of converged rows sorted by key (stable: ties keep file order). */
+/* 1 when row i takes part in the brackets: converged, or decided incompatible. */
+static int decided_incompatible(const ev_sweep_analysis_data *d, int i)
+{
+    return !d->converged[i] && d->decision && d->decision[i] == 0;
+}
+
+/* Row indices of converged rows (with brackets: also the decided incompatible ones) sorted by key (stable: ties
+ * keep file order). */
 static const double *sort_key;
 static int cmp_key(const void *a, const void *b)
 {
@@ -260,11 +283,11 @@ static int cmp_key(const void *a, const void *b)
     return i < j ? -1 : i > j;
 }
 
-static int sorted_rows(const ev_sweep_analysis_data *d, const double *key, int *idx)
+static int sorted_rows(const ev_sweep_analysis_data *d, const double *key, int brackets, int *idx)
 {
     int m = 0;
     for (int i = 0; i < d->n; i++)
-        if (d->converged[i] && isfinite(key[i])) idx[m++] = i;
+        if ((d->converged[i] || (brackets && decided_incompatible(d, i))) && isfinite(key[i])) idx[m++] = i;
     sort_key = key;
     qsort(idx, (size_t)m, sizeof *idx, cmp_key);
     return m;
@@ -292,8 +315,8 @@ void ev_sweep_analysis_q_star(const ev_sweep_analysis_data *d, double thr, doubl
     int *idx = malloc(((size_t)d->n + 1) * sizeof *idx);
     double *dev = malloc(((size_t)d->n + 1) * sizeof *dev);
     if (!idx || !dev) goto done;
-    for (int i = 0; i < d->n; i++) dev[i] = row_dev_max(d, i);
-    int m = sorted_rows(d, d->p0, idx);
+    for (int i = 0; i < d->n; i++) dev[i] = decided_incompatible(d, i) ? INFINITY : row_dev_max(d, i);
+    int m = sorted_rows(d, d->p0, 1, idx);
     int top = m - 1;
     while (top >= 0 && dev[idx[top]] <= thr) top--;
     /* rows top+1 .. m-1 all match */
@@ -303,7 +326,7 @@ void ev_sweep_analysis_q_star(const ev_sweep_analysis_data *d, double thr, doubl
     if (top >= 0) {
         int b1 = idx[top];
         *q_star_lower = d->p0[b1];
-        if (top >= 1) {
+        if (top >= 1 && d->converged[b1] && d->converged[idx[top - 1]]) {
             int b2 = idx[top - 1];
             *q_star_extrap = extrap_zero(d->p0[b1], dev[b1], d->p0[b2], dev[b2], *q_star_lower, *q_star);
         }
@@ -360,6 +383,7 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
             r->n_unconverged++;
             r->n_critical += d->status[i] == EV_STATUS_CRITICAL;
             r->n_capped += d->status[i] == EV_STATUS_CAPPED;
+            r->n_decided += decided_incompatible(d, i);
             continue;
         }
         if (d->collapsed_sides && d->collapsed_sides[i]) r->n_collapsed++;
@@ -379,6 +403,12 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
     /* q* and its threshold sensitivity */
     ev_sweep_analysis_q_star(d, thr, &r->q_star, &r->q_star_lower, &r->q_star_extrap, &r->q_star_row, &r->n_isolated);
     r->q_star_err = r->q_star - r->q_star_lower;
+    r->q_star_bound = NAN;
+    if (d->input)
+        for (int c = 0; c < d->input->nc; c++) {
+            double q = ev_theory_qn(d->input->cell_n[c]);
+            if (isnan(r->q_star_bound) || q > r->q_star_bound) r->q_star_bound = q;
+        }
     double a, b;
     int ia, ib;
     ev_sweep_analysis_q_star(d, thr / 10, &r->q_star_thr_lo, &a, &b, &ia, &ib);
@@ -400,15 +430,17 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
     r->xi_minus = r->xi_minus_out = r->xi_minus_est = r->xi_minus_err = NAN;
     r->xi_plus = r->xi_plus_out = r->xi_plus_est = r->xi_plus_err = NAN;
     if (strcmp(d->control_name, "xi") == 0) {
-        int m = sorted_rows(d, d->xi, idx);
+        int m = sorted_rows(d, d->xi, 1, idx);
+        /* rows in xi order: compatible (1) or not (0, decided incompatible rows included) */
+#define BC(k) (r->cls[idx[k]] == 1)
         int best_lo = -1, best_len = 0;
         for (int k = 0; k < m;) {
-            if (!r->cls[idx[k]]) {
+            if (!BC(k)) {
                 k++;
                 continue;
             }
             int e = k;
-            while (e < m && r->cls[idx[e]]) e++;
+            while (e < m && BC(e)) e++;
             r->n_windows++;
             if (e - k > best_len) {
                 best_len = e - k;
@@ -425,7 +457,7 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
                 int o1 = idx[lo - 1];
                 r->xi_minus_out = d->xi[o1];
                 r->xi_minus_err = 0.5 * (r->xi_minus - r->xi_minus_out);
-                if (lo >= 2) {
+                if (lo >= 2 && d->converged[o1] && d->converged[idx[lo - 2]]) {
                     int o2 = idx[lo - 2];
                     r->xi_minus_est = extrap_zero(d->xi[o1], r->dev_mean[o1], d->xi[o2], r->dev_mean[o2],
                                                   r->xi_minus_out, r->xi_minus);
@@ -436,7 +468,7 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
                 int o1 = idx[hi + 1];
                 r->xi_plus_out = d->xi[o1];
                 r->xi_plus_err = 0.5 * (r->xi_plus_out - r->xi_plus);
-                if (hi + 2 < m) {
+                if (hi + 2 < m && d->converged[o1] && d->converged[idx[hi + 2]]) {
                     int o2 = idx[hi + 2];
                     r->xi_plus_est = extrap_zero(d->xi[o1], r->dev_mean[o1], d->xi[o2], r->dev_mean[o2],
                                                  r->xi_plus, r->xi_plus_out);
@@ -446,6 +478,7 @@ int ev_sweep_analysis_run(const ev_sweep_analysis_data *d, double thr, double q_
         }
     }
 
+#undef BC
     /* energies */
     r->floppy_max_dev = r->rigid_max_dev = NAN;
     for (int i = 0; i < n; i++) {

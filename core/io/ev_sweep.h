@@ -47,6 +47,9 @@ typedef struct ev_sweep_row {
     double lowest_curvature; /* critical candidates: upper bound of the lowest Hessian eigenvalue / max|diag H|
                               * (translations excluded); NAN where not evaluated */
     int saddle;         /* newton, converged: 1 a stationary point that is not a minimum, 0 a minimum; -1 not checked */
+    int n_compatible;   /* cells with |p_k - p0| <= threshold (the relaxer's); -1 unknown (files before 0.6.0) */
+    int decision;       /* the compatibility solve (ev_relax_decide) from this state: 1 it reached a compatible
+                         * state (the row holds it), 0 it did not (the state is decided incompatible), -1 not made */
     double *cell_p;     /* [nc] P_k / sqrt(box area/N) (apical) */
     double *cell_area;  /* [nc] apical in-plane area A_k */
     double *cell_volume;/* [nc] V_k (projected: NAN, V = 1 by construction) */

@@ -65,6 +65,8 @@ ev_sweep_row *ev_sweep_append(ev_sweep *s)
     r->start_control = NAN;
     r->lowest_curvature = NAN;
     r->saddle = -1;
+    r->n_compatible = -1;
+    r->decision = -1;
     size_t nc = (size_t)s->nc + 1, nv2 = (size_t)s->nv * 2 + 1;
     r->cell_p = calloc(nc, sizeof(double));
     r->cell_area = calloc(nc, sizeof(double));

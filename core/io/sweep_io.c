@@ -50,6 +50,10 @@ static const ev_h5_desc sweep_desc[] = {
     {"sweep/lowest_curvature", "1",
      "upper bound of the lowest Hessian eigenvalue over max|diag H|, for states tested for criticality; else NaN"},
     {"sweep/saddle", "", "newton: 1 the converged state is a saddle, 0 a minimum, -1 not checked"},
+    {"sweep/n_compatible", "", "cells with |p_k - p0| <= threshold (attribute threshold)"},
+    {"sweep/decision", "",
+     "compatibility solve from this state (Gauss-Newton on A_k = 1, P_k = p0): 1 reached, 0 not reached "
+     "(decided incompatible), -1 not made"},
     {"sweep/max_force", "kS V0", "largest force at the end (vertex forces; height and box-scale forces over sqrt(nv))"},
     {"sweep/xi_measured", "1", "sqrt(A)/h with A = box area/N (3D); projected: = xi"},
     {"sweep/iterations", "", "minimizer iterations of this state"},
@@ -136,6 +140,10 @@ int ev_sweep_write(hid_t loc, const ev_sweep *s)
     }
     for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].saddle;
     if ((st = ev_h5_write_int32(loc, "sweep/saddle", 1, d1, ib))) goto done;
+    for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].n_compatible;
+    if ((st = ev_h5_write_int32(loc, "sweep/n_compatible", 1, d1, ib))) goto done;
+    for (size_t i = 0; i < n; i++) ib[i] = s->rows[i].decision;
+    if ((st = ev_h5_write_int32(loc, "sweep/decision", 1, d1, ib))) goto done;
     if ((st = write_scalar(loc, "sweep/lowest_curvature", s, offsetof(ev_sweep_row, lowest_curvature), buf)))
         goto done;
     hsize_t dc[2] = {n, (hsize_t)s->nc}, dv[3] = {n, (hsize_t)s->nv, 2};
@@ -231,17 +239,18 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
     }
     free(col);
     col = NULL;
-    /* integer datasets; the last three are optional: collapsed_sides (before 0.4.0: 0), status (before 0.5.0:
-     * derived from converged and collapsed_sides), saddle (before 0.5.0: -1, not checked); status and saddle
-     * are range-checked */
-    static const struct {
+    /* integer datasets; the last five are optional: collapsed_sides (before 0.4.0: 0), status (before 0.5.0:
+     * derived from converged and collapsed_sides), saddle (before 0.5.0: -1, not checked), n_compatible and
+     * decision (before 0.6.0: -1); status, saddle, n_compatible and decision are range-checked */
+    const struct {
         const char *name;
         int optional;
         int64_t lo, hi;
-    } ints[6] = {{"sweep/converged", 0, INT64_MIN, INT64_MAX},     {"sweep/refined", 0, INT64_MIN, INT64_MAX},
+    } ints[8] = {{"sweep/converged", 0, INT64_MIN, INT64_MAX},     {"sweep/refined", 0, INT64_MIN, INT64_MAX},
                  {"sweep/iterations", 0, INT64_MIN, INT64_MAX},    {"sweep/collapsed_sides", 1, INT64_MIN, INT64_MAX},
-                 {"sweep/status", 1, EV_STATUS_CONVERGED, EV_STATUS_CAPPED}, {"sweep/saddle", 1, -1, 1}};
-    for (int k = 0; k < 6; k++) {
+                 {"sweep/status", 1, EV_STATUS_CONVERGED, EV_STATUS_CAPPED}, {"sweep/saddle", 1, -1, 1},
+                 {"sweep/n_compatible", 1, -1, (int64_t)nc},                 {"sweep/decision", 1, -1, 1}};
+    for (int k = 0; k < 8; k++) {
         if (ints[k].optional && !ev_h5_exists(file, ints[k].name)) {
             for (hsize_t i = 0; i < n && k == 4; i++)
                 s->rows[i].status = ev_sweep_status_of(s->rows[i].converged, s->rows[i].collapsed_sides);
@@ -266,7 +275,9 @@ int ev_sweep_read(hid_t file, ev_sweep **out)
             case 2: s->rows[i].iterations = (long)v; break;
             case 3: s->rows[i].collapsed_sides = (int)v; break;
             case 4: s->rows[i].status = (int)v; break;
-            default: s->rows[i].saddle = (int)v;
+            case 5: s->rows[i].saddle = (int)v; break;
+            case 6: s->rows[i].n_compatible = (int)v; break;
+            default: s->rows[i].decision = (int)v;
             }
         }
         free(ic);

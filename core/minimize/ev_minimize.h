@@ -108,6 +108,9 @@ int ev_minimize_stalled(const ev_minimize *m);
 size_t ev_minimize_carry_size(const ev_minimize *m);
 void ev_minimize_carry_save(const ev_minimize *m, double *buf);
 int ev_minimize_carry_load(ev_minimize *m, const double *buf, size_t size);
+/* Drop what the minimizer carries (Newton: its kept factor and pairs), so
+ * that the next run starts afresh; a no-op for the other methods. */
+void ev_minimize_forget(ev_minimize *m);
 
 /* A check that ev_minimize_run makes every `every` iterations on the current
  * point x [n] (called with the params given to init): nonzero stops the run

@@ -58,6 +58,10 @@ void ev_newton_free(ev_newton *w); /* NULL is a no-op; does not free K */
 void ev_newton_set_admissible(ev_newton *w, ev_newton_admissible adm);
 /* mu back to the floor (the factor is kept). */
 void ev_newton_reset(ev_newton *w);
+/* mu back to the floor, the kept factor and the curvature pairs dropped: the
+ * next iterate evaluates and factors the Hessian afresh (after the Hessian
+ * callback changed its meaning, e.g. to a Gauss-Newton matrix). */
+void ev_newton_forget(ev_newton *w);
 
 /* What a solver carries from one run to the next (above: the kept factor's
  * matrix K, B and D, its damping, the refresh flag and the curvature

@@ -397,6 +397,11 @@ long ev_minimize_iterations(const ev_minimize *m) { return m->iter; }
 long ev_minimize_evaluations(const ev_minimize *m) { return m->nevals; }
 int ev_minimize_stalled(const ev_minimize *m) { return m->stalled; }
 
+void ev_minimize_forget(ev_minimize *m)
+{
+    if (m->nw) ev_newton_forget(m->nw);
+}
+
 size_t ev_minimize_carry_size(const ev_minimize *m) { return m->nw ? ev_newton_carry_size(m->nw) : 0; }
 
 void ev_minimize_carry_save(const ev_minimize *m, double *buf)

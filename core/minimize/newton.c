@@ -86,6 +86,15 @@ void ev_newton_free(ev_newton *w)
 
 void ev_newton_reset(ev_newton *w) { w->mu = 0.0; }
 
+void ev_newton_forget(ev_newton *w)
+{
+    w->mu = 0.0;
+    w->have_factor = 0;
+    w->refresh = 1;
+    w->zcur = 0;
+    ev_qn_forget(&w->qn);
+}
+
 /* Carry layout: have_factor, refresh, floor, fmu, mu, pair count, then the
  * values of K [nnz], B [k m], D [k k], the pairs oldest first (s [n], y [n]
  * each) and their rho, unused pair slots zero. */

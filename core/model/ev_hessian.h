@@ -63,6 +63,16 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
                      const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
                      double *hh);
 
+/* The Gauss-Newton matrix of the projected model: w = |F|^2 with the
+ * residuals F = (sqrt(kA) (A_k - 1), P_k - p0) of every cell, and K (pattern
+ * of ev_hessian_pattern(t)) = 2 J^T J = sum_k [2 kA gA gA^T + 2 gP gP^T]:
+ * the Hessian of ev_hessian_eval without the terms E_A d2A + E_P d2P, which
+ * vanish where every residual does (a compatible state). Positive
+ * semidefinite. map as for ev_hessian_eval. The compatibility solve of
+ * ev_relax_decide uses it. */
+void ev_hessian_eval_gauss_newton(const ev_tissue *t, const ev_projected_params *proj, const double *pos,
+                                  ev_sparse *K, const ev_hessian_map *map);
+
 /* Hessian of the symmetric-prism VAE energy (closed-form geometry, not
  * p->asymmetric nor p->general) in a box scaled isotropically by lambda:
  * W(x, h, sigma) = W(lambda x, h) with sigma = ln lambda, x the positions in

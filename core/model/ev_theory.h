@@ -10,6 +10,11 @@
 /* q6 = 2^(3/2) 3^(1/4): perimeter of the unit-area regular hexagon. */
 double ev_theory_q6(void);
 
+/* q_n = (4 n tan(pi/n))^(1/2): perimeter of the unit-area regular n-gon, the
+ * least perimeter of any unit-area n-gon (q4 = 4, q5 = 3.8119, q6 above); NAN
+ * for n < 3. A cell can match p0 only where p0 >= q_n. */
+double ev_theory_qn(int n);
+
 /* In-plane area A = xi^(2/3) of a unit-volume prism of aspect ratio xi. */
 double ev_theory_area(double xi);
 

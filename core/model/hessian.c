@@ -152,7 +152,7 @@ void ev_hessian_map_free(ev_hessian_map *map)
  * otherwise *hh (may be NULL) receives d2W/dh2. */
 static void eval_cells(const ev_tissue *t, const ev_vae_params *vae, const ev_projected_params *proj,
                        const double *pos, double h, double lambda, ev_sparse *K, const ev_hessian_map *map,
-                       double *hcol, double *hh, double *scol, double *corner)
+                       double *hcol, double *hh, double *scol, double *corner, int gauss_newton)
 {
     enum { M = 2 * EV_MAX_SIDES };
     double a[M], b[M], gA[M], gP[M];
@@ -171,6 +171,7 @@ static void eval_cells(const ev_tissue *t, const ev_vae_params *vae, const ev_pr
         ev_cell_d2 d;
         if (vae) ev_hessian_vae_cell(vae, A, P, h, &d);
         else ev_hessian_projected_cell(proj, A, P, &d);
+        if (gauss_newton) d.A = d.P = 0.0; /* the residuals' second derivatives are dropped */
         for (int i = 0; i < m; i++)
             for (int k = i; k < m; k++)
                 H[i * m + k] = d.AA * gA[i] * gA[k] + d.AP * (gA[i] * gP[k] + gP[i] * gA[k]) + d.PP * gP[i] * gP[k];
@@ -185,7 +186,7 @@ static void eval_cells(const ev_tissue *t, const ev_vae_params *vae, const ev_pr
             else H[xn * m + yj] -= hA;
             /* side j -> nx: length Hessian (I - e e^T)/l, times E_P */
             double ex = a[xn] - a[xj], ey = a[yn] - a[yj], l = sqrt(ex * ex + ey * ey);
-            if (!(l > 0.0)) continue; /* a collapsed side: no length Hessian (its gradient is taken as 0 too) */
+            if (!(l > 0.0) || gauss_newton) continue; /* a collapsed side: no length Hessian (its gradient is taken as 0 too) */
             ev_hessian_add_side(H, m, xj, yj, xn, yn, ex, ey, l, d.P);
         }
         const int *q = map ? ev_hessian_map_cell(map, c) : NULL;
@@ -219,11 +220,17 @@ void ev_hessian_eval(const ev_tissue *t, const ev_vae_params *vae, const ev_proj
                      const double *pos, double h, ev_sparse *K, const ev_hessian_map *map, double *hcol,
                      double *hh)
 {
-    eval_cells(t, vae, proj, pos, h, 1.0, K, map, hcol, hh, NULL, NULL);
+    eval_cells(t, vae, proj, pos, h, 1.0, K, map, hcol, hh, NULL, NULL, 0);
+}
+
+void ev_hessian_eval_gauss_newton(const ev_tissue *t, const ev_projected_params *proj, const double *pos,
+                                  ev_sparse *K, const ev_hessian_map *map)
+{
+    eval_cells(t, NULL, proj, pos, 0.0, 1.0, K, map, NULL, NULL, NULL, NULL, 1);
 }
 
 void ev_hessian_eval_box(const ev_tissue *t, const ev_vae_params *p, const double *pos, double lambda, double h,
                          ev_sparse *K, const ev_hessian_map *map, double *hcol, double *scol, double corner[3])
 {
-    eval_cells(t, p, NULL, pos, h, lambda, K, map, hcol, NULL, scol, corner);
+    eval_cells(t, p, NULL, pos, h, lambda, K, map, hcol, NULL, scol, corner, 0);
 }

@@ -6,6 +6,8 @@
 
 double ev_theory_q6(void) { return pow(2.0, 1.5) * pow(3.0, 0.25); }
 
+double ev_theory_qn(int n) { return n < 3 ? NAN : sqrt(4.0 * n * tan(acos(-1.0) / n)); }
+
 double ev_theory_area(double xi) { return pow(xi, 2.0 / 3.0); }
 
 double ev_theory_p0(double xi, double S0, double gamma)

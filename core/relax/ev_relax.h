@@ -151,18 +151,55 @@ int ev_relax_collapsed_sides(const ev_relax *r);
  * lowest eigenvalue (translations excluded; EV_RELAX_SOFT_ITERS steps of
  * inverse iteration, ev_newton_lowest_mode) is at most EV_RELAX_SOFT times
  * max|diag H| (u <= 0 included); a stiff state is relaxed on to max_steps.
+ * In the projected model a candidate's compatibility is then decided
+ * (ev_relax_decide, below): a candidate that reaches a compatible state
+ * there is that converged state, the others carry decision 0.
  * After the sweep (and its refinement) a candidate is reported critical
  * (status EV_STATUS_CRITICAL, its u / max|diag H| in the row's
- * lowest_curvature) only when it sits at a crossing: the nearest states on
- * either side of it in sweep order that are not candidates differ in
- * compatibility (ev_relax_compatible; a first or last state is never at a
+ * lowest_curvature) only when it sits at a crossing. A crossing is either
+ * a change of the tissue's compatibility: the nearest states on either side
+ * of it in sweep order that are not candidates differ in compatibility
+ * (ev_relax_compatible), or a change of the set of compatible cells: the
+ * candidate is partially compatible (0 < n_compatible < nc) and those two
+ * neighbours differ in n_compatible (a first or last state is never at a
  * crossing). Every other candidate is restored and relaxed
  * on to max_steps, and is then converged or capped. So a critical state has
  * three pieces of evidence, each of which can fail: not converged within the
- * budget, a soft or negative lowest curvature, a change of compatibility
- * next to it. */
+ * budget, a soft or negative lowest curvature, a crossing next to it. */
+/* Capped states (newton). After the critical candidates are settled, every
+ * state still capped is tried again: from the nearest converged state before
+ * it in sweep order, with the control changed in 2, 4, ...,
+ * 2^EV_RELAX_RETRY_DEPTH equal steps, each relaxed to max_steps from a fresh
+ * Hessian; the first run whose last state converges replaces the row
+ * (start_control names where it started, iterations add up). A state that
+ * none converges stays capped: a defect, reported. */
+#define EV_RELAX_RETRY_DEPTH 3
 #define EV_RELAX_SOFT 1e-6
 #define EV_RELAX_SOFT_ITERS 30
+
+/* Compatibility decided (projected model, newton). Compatible means that a
+ * configuration with A_k = 1 and P_k = p0 for every cell exists: a zero of
+ * the 2N residuals F of ev_hessian_eval_gauss_newton in the 2 nv vertex
+ * coordinates (an underdetermined system), which is then the global minimum
+ * w = 0. ev_relax_decide solves F = 0 from the current state by
+ * Gauss-Newton steps with ev_newton's Levenberg-Marquardt damping (the
+ * Gauss-Newton matrix 2 J^T J is positive semidefinite; its damping picks
+ * the short steps in the directions that leave F unchanged) for at most
+ * EV_RELAX_DECIDE_ITERS iterations, with collapsed sides not resolved.
+ * Where a zero exists near the start the steps converge quadratically;
+ * where none does (an incompatible tissue, or a partially compatible band
+ * state) they stall, because the residuals cannot all vanish. So the cost
+ * of the decision is bounded where full relaxation's diverges.
+ * *decided = 1 when the run ends converged (max force <= ftol) at a
+ * compatible state (ev_relax_compatible): the state is left there, a
+ * converged minimum (*converged = 1, *max_force, *iterations of the run);
+ * else *decided = 0, the state is put back as it was (*iterations still
+ * counts the run). The minimizer's carry (ev_minimize_carry_save) is put
+ * back in both cases, so the relaxations that follow take the steps they
+ * would have taken without the decision. EV_EINVAL for another model or
+ * method, EV_EINTR when stopped (ev_relax_ckpt stop). */
+#define EV_RELAX_DECIDE_ITERS 50
+int ev_relax_decide(ev_relax *r, int *decided, int *converged, double *max_force, long *iterations);
 
 /* The outcome codes of a state: enum ev_sweep_status (ev_sweep.h). */
 

@@ -37,7 +37,8 @@ static int hess_projected(const double *x, ev_sparse *K, double *B, double *D, v
     (void)B;
     (void)D;
     ev_projected_params pp = {r->p.kA, r->p0};
-    ev_hessian_eval(r->t, NULL, &pp, positions_of(r, x), 0.0, K, r->hmap, NULL, NULL);
+    if (r->gauss_newton) ev_hessian_eval_gauss_newton(r->t, &pp, positions_of(r, x), K, r->hmap);
+    else ev_hessian_eval(r->t, NULL, &pp, positions_of(r, x), 0.0, K, r->hmap, NULL, NULL);
     return EV_OK;
 }
 
@@ -568,6 +569,8 @@ int ev_relax_observe(ev_relax *r, int control, double value, ev_sweep_row *row)
         row->height = t->height;
         row->xi_measured = sA / t->height;
     }
+    row->n_compatible = 0;
+    for (int c = 0; c < nc; c++) row->n_compatible += fabs(row->cell_p[c] - row->p0) <= r->p.threshold;
     return EV_OK;
 }
 

@@ -44,6 +44,8 @@ struct ev_relax {
     long run_cap;        /* > 0: the iteration cap of the next ev_relax_minimize instead of p.max_steps */
     volatile sig_atomic_t *stop; /* NULL, or a flag: nonzero stops a run at its next monitor check and
                           * ev_relax_minimize returns EV_EINTR (ev_relax_ckpt stop) */
+    int gauss_newton;    /* projected newton: the Hessian callback gives the Gauss-Newton matrix
+                          * (ev_hessian_eval_gauss_newton; ev_relax_decide) */
 };
 
 /* Box area of t. */

@@ -55,11 +55,13 @@ static int minimize_capped(ev_relax *r, long cap, int *conv, double *fmax, long 
 /* Relax the current state with the critical budget (ev_relax.h "States at
  * the transition"): *status gets EV_STATUS_CRITICAL for a candidate (its
  * curvature in *curv), else the outcome of the whole relaxation. */
-static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stalled, int *status, double *curv)
+static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stalled, int *status, double *curv,
+                       int *decision)
 {
     const long budget = r->p.critical_budget;
     const int probe = r->p.method == EV_MIN_NEWTON && budget > 0 && budget < r->p.max_steps;
     *curv = NAN;
+    *decision = -1;
     int st = minimize_capped(r, probe ? budget : 0, conv, fmax, it, stalled);
     if (st) return st;
     if (probe && !*conv && !*stalled && *it >= budget) {
@@ -69,6 +71,11 @@ static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stal
         *curv = s2 ? -INFINITY : up / sc; /* no shift up to 1e3 max|diag| factors: strongly indefinite */
         if (*curv <= EV_RELAX_SOFT) {
             *status = EV_STATUS_CRITICAL;
+            if (r->p.model != EV_MODEL_PROJECTED) return EV_OK;
+            long itd;
+            if ((st = ev_relax_decide(r, decision, conv, fmax, &itd))) return st;
+            *it += itd;
+            if (*decision == 1) *status = EV_STATUS_CONVERGED;
             return EV_OK;
         }
         long it2;
@@ -82,8 +89,9 @@ static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stal
 
 /* Store the outcome of the relaxation just made in row and observe the state. */
 static int record(ev_relax *r, int control, double value, ev_sweep_row *row, int conv, double fmax, long it,
-                  int status, double curv)
+                  int status, double curv, int decision)
 {
+    row->decision = decision;
     row->converged = conv;
     row->max_force = fmax;
     row->iterations = it;
@@ -108,22 +116,23 @@ static int step(ev_relax *r, int control, double value, int refined, ev_sweep *o
         predict(r, prev_a, prev_b, (value - prev_b->control) / (prev_b->control - prev_a->control));
     if (r->p.perturb > 0 && (!r->p.perturb_once || r->nrelax == 0) && (st = ev_relax_perturb(r))) return st;
     r->nrelax++;
-    int conv, status;
+    int conv, status, decision;
     double fmax, curv;
     long it;
-    if ((st = relax_state(r, &conv, &fmax, &it, stalled, &status, &curv))) return st;
+    if ((st = relax_state(r, &conv, &fmax, &it, stalled, &status, &curv, &decision))) return st;
     ev_sweep_row *row = ev_sweep_append(out);
     if (!row) return EV_ENOMEM;
     row->refined = refined;
     row->start_control = from;
-    return record(r, control, value, row, conv, fmax, it, status, curv);
+    return record(r, control, value, row, conv, fmax, it, status, curv, decision);
 }
 
 /* 1 when row i of rows [lo, hi) (sweep order) sits at a crossing: the
  * nearest rows on either side that are not critical candidates differ in
- * compatibility (a candidate's own classification is not used: a state not
- * converged inside a compatible window would otherwise make a crossing of
- * its own). */
+ * compatibility, or row i is partially compatible and they differ in the
+ * number of compatible cells (a candidate's own compatibility is not used:
+ * a state not converged inside a compatible window would otherwise make a
+ * crossing of its own). */
 static int at_crossing(const ev_relax *r, const ev_sweep *out, int lo, int hi, int i)
 {
     const int nc = r->t->nc;
@@ -131,7 +140,9 @@ static int at_crossing(const ev_relax *r, const ev_sweep *out, int lo, int hi, i
     while (a >= lo && out->rows[a].status == EV_STATUS_CRITICAL) a--;
     while (b < hi && out->rows[b].status == EV_STATUS_CRITICAL) b++;
     if (a < lo || b >= hi) return 0;
-    return ev_relax_compatible(&r->p, &out->rows[a], nc) != ev_relax_compatible(&r->p, &out->rows[b], nc);
+    if (ev_relax_compatible(&r->p, &out->rows[a], nc) != ev_relax_compatible(&r->p, &out->rows[b], nc)) return 1;
+    const int k = out->rows[i].n_compatible;
+    return k > 0 && k < nc && out->rows[a].n_compatible != out->rows[b].n_compatible;
 }
 
 /* A sweep under way. */
@@ -365,8 +376,48 @@ static int run_refine(sweeper *s)
     return EV_OK;
 }
 
+/* A capped row i: relaxed again from the nearest converged row before it in
+ * sweep order, the control changed in 2, 4, ... 2^EV_RELAX_RETRY_DEPTH equal
+ * steps, each relaxed to max_steps with a fresh Hessian (ev_relax.h
+ * "Capped states"). The row takes the first such run whose last state
+ * converges; else it stays as it was. */
+static int retry_capped(sweeper *s, int i, int *replaced)
+{
+    *replaced = 0;
+    ev_relax *r = s->r;
+    ev_sweep_row *row = &s->out->rows[i];
+    int a = i - 1;
+    while (a >= s->pos.base && s->out->rows[a].status > EV_STATUS_COLLAPSED) a--;
+    if (a < s->pos.base) return EV_OK;
+    const double ca = s->out->rows[a].control, cv = row->control;
+    for (int depth = 1; depth <= EV_RELAX_RETRY_DEPTH; depth++) {
+        const int m = 1 << depth;
+        int st, conv = 0, stalled = 0;
+        double fmax = NAN;
+        long total = 0, it;
+        if ((st = ev_relax_restore(r, &s->out->rows[a]))) return st;
+        ev_minimize_forget(r->min);
+        for (int k = 1; k <= m; k++) {
+            const double c = k == m ? cv : ca + (cv - ca) * k / m;
+            if ((st = ev_relax_set_control(r, s->control, c))) return st;
+            if ((st = minimize_capped(r, r->p.max_steps, &conv, &fmax, &it, &stalled))) return st;
+            total += it;
+            if (!conv) break;
+        }
+        if (conv) {
+            row->start_control = ca;
+            *replaced = 1;
+            return record(r, s->control, cv, row, conv, fmax, row->iterations + total,
+                          ev_sweep_status_of(conv, r->ncollapsed), row->lowest_curvature, row->decision);
+        }
+        row->iterations += total;
+    }
+    return EV_OK;
+}
+
 /* After the sweep: critical candidates away from a crossing are relaxed on
- * from where they stopped, to max_steps. */
+ * from where they stopped, to max_steps; a state capped then (or before) is
+ * tried again in smaller control steps (retry_capped). */
 static int run_settle(sweeper *s)
 {
     ev_relax *r = s->r;
@@ -374,19 +425,31 @@ static int run_settle(sweeper *s)
     ev_sweep_pos *q = &s->pos;
     while (q->next < out->n) {
         ev_sweep_row *row = &out->rows[q->next];
-        if (row->status != EV_STATUS_CRITICAL || at_crossing(r, out, q->base, out->n, q->next)) {
+        const int settle = row->status == EV_STATUS_CRITICAL && !at_crossing(r, out, q->base, out->n, q->next);
+        if (!settle && row->status != EV_STATUS_CAPPED) {
             q->next++;
             continue;
         }
-        int st, conv, stalled = 0;
-        double fmax;
-        long it;
-        if ((st = ev_relax_restore(r, row)) || (st = ev_relax_set_control(r, s->control, row->control))) return st;
-        if ((st = minimize_capped(r, r->p.max_steps - row->iterations, &conv, &fmax, &it, &stalled))) return st;
-        if ((st = record(r, s->control, row->control, row, conv, fmax, row->iterations + it,
-                         ev_sweep_status_of(conv, r->ncollapsed), row->lowest_curvature)))
+        int st, stalled = 0;
+        if (settle) {
+            int conv;
+            double fmax;
+            long it;
+            if ((st = ev_relax_restore(r, row)) || (st = ev_relax_set_control(r, s->control, row->control))) return st;
+            if ((st = minimize_capped(r, r->p.max_steps - row->iterations, &conv, &fmax, &it, &stalled))) return st;
+            if ((st = record(r, s->control, row->control, row, conv, fmax, row->iterations + it,
+                             ev_sweep_status_of(conv, r->ncollapsed), row->lowest_curvature, row->decision)))
+                return st;
+        }
+        int replaced = 0;
+        if (row->status == EV_STATUS_CAPPED && r->p.method == EV_MIN_NEWTON &&
+            (st = retry_capped(s, q->next, &replaced)))
             return st;
-        if (s->report) s->report(s->ctx, row, stalled, ++q->done, s->n);
+        if (!settle && !replaced) { /* nothing new to report */
+            q->next++;
+            continue;
+        }
+        if (s->report) s->report(s->ctx, row, replaced ? 0 : stalled, ++q->done, s->n);
         q->next++;
         if ((st = finished(s))) return st;
     }

@@ -14,3 +14,6 @@ test('test_pipeline', find_program('test_pipeline.sh'),
 test('test_ensemble', find_program('test_ensemble.sh'),
   args : [epivae_generate.full_path(), relax3d_exe.full_path(), epivae_analyze.full_path()],
   depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'analysis', timeout : 300)
+# q* against its polygon bound on every committed result (values pages, kept ensemble samples)
+test('test_qstar_bound', find_program('/usr/bin/python3'), args : [files('test_qstar_bound.py')], env : test_env,
+  suite : 'analysis')
