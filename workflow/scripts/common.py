@@ -180,7 +180,10 @@ def window_points(sweeps):
                     "xi_minus_err": a.get("xi_minus_err", np.nan) if n else np.nan,
                     "xi_plus": a.get("xi_plus_est", np.nan) if n else np.nan,
                     "xi_plus_err": a.get("xi_plus_err", np.nan) if n else np.nan,
-                    "n_critical": a.get("n_critical", 0), "n_capped": a.get("n_capped", 0)})
+                    "n_critical": a.get("n_critical", 0), "n_capped": a.get("n_capped", 0),
+                    # the brackets: from the incompatible state outside to the edge (the compatible state)
+                    "bracket_minus": (a.get("xi_minus_out", np.nan), a.get("xi_minus", np.nan)) if n else (np.nan,) * 2,
+                    "bracket_plus": (a.get("xi_plus", np.nan), a.get("xi_plus_out", np.nan)) if n else (np.nan,) * 2})
     return pts
 
 

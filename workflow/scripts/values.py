@@ -85,11 +85,18 @@ w("")
 # ---------------------------------------------------------------- rigidity diagrams
 w("## Rigidity diagrams (projected ξ sweeps): floppy windows against Eq. 7")
 w("")
-w("Eq. 7 with the tissue's measured q* (from its p0 sweep): ξ± solve (q* + 2ξ)/ξ^(1/3) − γ/4 = S0.")
+w("Eq. 7 with the tissue's measured q* (from its p0 sweep): ξ± solve (q* + 2ξ)/ξ^(1/3) − γ/4 = S0. Each edge is "
+  "bracketed like q*: ξ− from the last incompatible state below the window to the lowest ξ from which every cell "
+  "is compatible, ξ+ from the highest ξ up to which every cell is compatible to the first incompatible state "
+  "above (an incompatible end may be a critical state decided incompatible, docs/relax3d.md). Eq. 7 is given "
+  "for both ends of the q* bracket; \"meets\" says whether that range meets the edge's bracket, else how far "
+  "apart they are.")
 w("")
-w("| sample | γ | S0 | ξ− ours | ξ− Eq. 7 | ξ+ ours | ξ+ Eq. 7 | half bracket | critical | capped |")
-w("|---|---|---|---|---|---|---|---|---|---|")
+w("| sample | γ | S0 | ξ− bracket | ξ− Eq. 7 | meets | ξ+ bracket | ξ+ Eq. 7 | meets | ξ− extrapolated | "
+  "ξ+ extrapolated | critical | capped |")
+w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 qstar_of = {lv["name"]: C.analysis(lv["p0"]).get("q_star") for lv in rows + ([hexrow] if hexrow else [])}
+qlow_of = {lv["name"]: C.analysis(lv["p0"]).get("q_star_lower") for lv in rows + ([hexrow] if hexrow else [])}
 
 
 def eq7_roots(q, g, S0):
@@ -102,22 +109,38 @@ def eq7_roots(q, g, S0):
     return r
 
 
+def meets(th, br):
+    """'yes' when the ranges th and br (pairs) overlap, else the gap between them."""
+    lo, hi = sorted(th)
+    a, b = sorted(br)
+    if not all(C.finite(v) for v in (lo, hi, a, b)):
+        return "—"
+    gap = max(a - hi, lo - b, 0.0)
+    return "yes" if gap == 0 else f"no ({gap:.1e})"
+
+
 for dg in sp.get("diagrams", []):
-    q = qstar_of.get(dg["name"])
+    q, ql = qstar_of.get(dg["name"]), qlow_of.get(dg["name"])
+    ends = [x for x in (ql, q) if C.finite(x)]
     for p in C.window_points(dg["sweeps"]):
-        r = eq7_roots(q, dg["gamma"], p["S0"]) if C.finite(q) else []
-        th = (f(r[0]), f(r[1])) if len(r) == 2 else ("no window", "no window")
+        rs = [eq7_roots(x, dg["gamma"], p["S0"]) for x in ends]
+        rs = [r for r in rs if len(r) == 2]
+        th_m = (min(r[0] for r in rs), max(r[0] for r in rs)) if rs else None
+        th_p = (min(r[1] for r in rs), max(r[1] for r in rs)) if rs else None
+        fr = lambda t: f"[{f(t[0], 5)}, {f(t[1], 5)}]" if t else "no window"
         if p["n_windows"]:
-            w(f"| {dg['name']} | {dg['gamma']:g} | {p['S0']:g} | {f(p['xi_minus'])} | {th[0]} | "
-              f"{f(p['xi_plus'])} | {th[1]} | {f(max(p['xi_minus_err'], p['xi_plus_err']))} | "
-              f"{int(p['n_critical'])} | {int(p['n_capped'])} |")
+            bm, bp = p["bracket_minus"], p["bracket_plus"]
+            w(f"| {dg['name']} | {dg['gamma']:g} | {p['S0']:g} | {fr(bm)} | {fr(th_m)} | "
+              f"{meets(th_m, bm) if th_m else '—'} | {fr(bp)} | {fr(th_p)} | {meets(th_p, bp) if th_p else '—'} | "
+              f"{f(p['xi_minus'])} | {f(p['xi_plus'])} | {int(p['n_critical'])} | {int(p['n_capped'])} |")
         else:
-            w(f"| {dg['name']} | {dg['gamma']:g} | {p['S0']:g} | no floppy state | {th[0]} | — | {th[1]} | — | "
-              f"{int(p['n_critical'])} | {int(p['n_capped'])} |")
+            w(f"| {dg['name']} | {dg['gamma']:g} | {p['S0']:g} | no floppy state | {fr(th_m)} | — | — | {fr(th_p)} | — | "
+              f"— | — | {int(p['n_critical'])} | {int(p['n_capped'])} |")
 w("")
-w("The simulation windows are the compatible runs' edges refined by bisection (epivae-relax3d --refine), "
-  "estimated by epivae-analyze (`xi_minus_est`, `xi_plus_est`: zero of the line through |⟨p⟩ − p0| of "
-  "the two incompatible steps outside); paper: \"This relation agrees perfectly with simulations\".")
+w("The brackets are the compatible runs' edges refined by bisection (epivae-relax3d --refine); the extrapolated "
+  "columns are epivae-analyze's `xi_minus_est`, `xi_plus_est` (zero of the line through |⟨p⟩ − p0| of the "
+  "two converged incompatible steps outside, else the bracket's midpoint); paper: \"This relation agrees "
+  "perfectly with simulations\".")
 w("")
 
 # ---------------------------------------------------------------- mean field
