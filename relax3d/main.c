@@ -429,11 +429,18 @@ static void summarize(const args *g, const ev_sweep *sw, const char *cname, int 
     for (int i = 0; i < sw->n; i++) {
         ncount[sw->rows[i].status]++;
         *nsaddle += sw->rows[i].saddle == 1;
-        if (sw->rows[i].status == EV_STATUS_CRITICAL)
+        if (sw->rows[i].status == EV_STATUS_CRITICAL) {
+            const ev_sweep_row *w = &sw->rows[i];
             fprintf(stderr, "%s: state at %s = %.10g is critical: at a crossing, not converged within %ld iterations "
-                            "(max force %.3g), lowest curvature %.3g of max|diag H| (<= " STR(EV_RELAX_SOFT) ")\n",
-                    prog, cname, sw->rows[i].control, sw->rows[i].iterations, sw->rows[i].max_force,
-                    sw->rows[i].lowest_curvature);
+                            "(max force %.3g), lowest curvature %.3g of max|diag H| (<= " STR(EV_RELAX_SOFT) "), "
+                            "%d of %d cells compatible%s",
+                    prog, cname, w->control, w->iterations, w->max_force, w->lowest_curvature, w->n_compatible, sw->nc,
+                    w->decision == 0 ? ", decided incompatible" : "");
+            if (g->model == EV_MODEL_PROJECTED)
+                /* w only decreases and |<p> - p0| <= (sum_k (p_k - p0)^2 / N)^(1/2) <= (w / N)^(1/2) */
+                fprintf(stderr, "; <p> %.8f, relaxed within p0 +- %.2g", w->mean_p, sqrt(fmax(w->w, 0.0) / sw->nc));
+            fputc('\n', stderr);
+        }
     }
     if (!quiet)
         fprintf(stderr, "%s: %d states (%d by refinement): %d converged, %d with collapsed sides, %d critical, %d capped "

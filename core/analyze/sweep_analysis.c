@@ -179,10 +179,9 @@ int ev_sweep_analysis_read(hid_t f, ev_sweep_analysis_data **out)
         if ((st = ev_h5_read_int64(f, "sweep/decision", 1, dims, &raw))) goto fail;
         d->decision = malloc(((size_t)n + 1) * sizeof *d->decision);
         for (int i = 0; i < n && d->decision && !st; i++) {
-            if (dims[0] != (hsize_t)n || raw[i] < -1 || raw[i] > 1 || (raw[i] == 0 && d->converged[i]))
-                st = ev_error_set(EV_EFORMAT, "dataset /sweep/decision row %d is %lld (expected -1, 1, or 0 on an "
-                                  "unconverged row, one per row of /sweep/control)", i,
-                                  dims[0] == (hsize_t)n ? (long long)raw[i] : -2LL);
+            if (dims[0] != (hsize_t)n || raw[i] < -1 || raw[i] > 1)
+                st = ev_error_set(EV_EFORMAT, "dataset /sweep/decision row %d is %lld (expected -1, 0 or 1, one per "
+                                  "row of /sweep/control)", i, dims[0] == (hsize_t)n ? (long long)raw[i] : -2LL);
             else d->decision[i] = (int)raw[i];
         }
         free(raw);

@@ -168,12 +168,11 @@ int ev_relax_collapsed_sides(const ev_relax *r);
  * budget, a soft or negative lowest curvature, a crossing next to it. */
 /* Capped states (newton). After the critical candidates are settled, every
  * state still capped is tried again: from the nearest converged state before
- * it in sweep order, with the control changed in 2, 4, ...,
- * 2^EV_RELAX_RETRY_DEPTH equal steps, each relaxed to max_steps from a fresh
+ * it in sweep order, with the control changed in 2, then 4 (2^EV_RELAX_RETRY_DEPTH) equal steps, each relaxed to max_steps from a fresh
  * Hessian; the first run whose last state converges replaces the row
  * (start_control names where it started, iterations add up). A state that
  * none converges stays capped: a defect, reported. */
-#define EV_RELAX_RETRY_DEPTH 3
+#define EV_RELAX_RETRY_DEPTH 2
 #define EV_RELAX_SOFT 1e-6
 #define EV_RELAX_SOFT_ITERS 30
 

@@ -72,10 +72,16 @@ static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stal
         if (*curv <= EV_RELAX_SOFT) {
             *status = EV_STATUS_CRITICAL;
             if (r->p.model != EV_MODEL_PROJECTED) return EV_OK;
+            int dconv;
+            double dfmax;
             long itd;
-            if ((st = ev_relax_decide(r, decision, conv, fmax, &itd))) return st;
+            if ((st = ev_relax_decide(r, decision, &dconv, &dfmax, &itd))) return st;
             *it += itd;
-            if (*decision == 1) *status = EV_STATUS_CONVERGED;
+            if (*decision == 1) { /* the decision's converged state; else the budget run's outcome stands */
+                *status = EV_STATUS_CONVERGED;
+                *conv = dconv;
+                *fmax = dfmax;
+            }
             return EV_OK;
         }
         long it2;
@@ -377,7 +383,7 @@ static int run_refine(sweeper *s)
 }
 
 /* A capped row i: relaxed again from the nearest converged row before it in
- * sweep order, the control changed in 2, 4, ... 2^EV_RELAX_RETRY_DEPTH equal
+ * sweep order, the control changed in 2, then 4 (2^EV_RELAX_RETRY_DEPTH) equal
  * steps, each relaxed to max_steps with a fresh Hessian (ev_relax.h
  * "Capped states"). The row takes the first such run whose last state
  * converges; else it stays as it was. */

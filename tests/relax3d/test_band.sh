@@ -58,7 +58,10 @@ for i in crit:
     while a >= 0 and st[a] == 2: a -= 1
     while b < len(st) and st[b] == 2: b += 1
     check(a >= 0 and b < len(st) and nco[a] != nco[b], "critical p0 %.6f: neighbours differ in n_compatible" % p0[i])
-check(np.all(dec[st <= 1] != 0), "no converged state carries decision 0")
+check(np.all(dev[(st <= 1) & (dec == 0)] > thr), "a converged state decided incompatible before it was relaxed on "
+      "is incompatible (%d such)" % np.sum((st <= 1) & (dec == 0)))
+check(np.all(dev[dec == 1] <= thr) and np.all(st[dec == 1] == 0), "every state the decision reached is compatible "
+      "and converged (%d such)" % np.sum(dec == 1))
 check(any(dev[j] > thr and dev[k] > thr for j, k in [(i - 1, i + 1) for i in crit if 0 < i < len(st) - 1]),
       "a band state with incompatible neighbours on both sides (critical by the new rule only)")
 an = json.load(open(T + "/ap.json"))["files"][0]
