@@ -23,6 +23,12 @@ if not metis_dep.found()
   metis_dep = cc.find_library('metis', has_headers : ['metis.h'], required : true)
 endif
 
+# The installed tools find the installed library from their own place ($ORIGIN-relative RUNPATH),
+# so an install under any --prefix runs without LD_LIBRARY_PATH, and a moved tree still does.
+tool_rpath = '$ORIGIN/' + run_command(find_program('python3'), '-c',
+  'import os, sys; print(os.path.relpath(os.path.join(*sys.argv[1:3]), os.path.join(sys.argv[1], sys.argv[3])))',
+  get_option('prefix'), get_option('libdir'), get_option('bindir'), check : true).stdout().strip()
+
 subdir('core')
 subdir('generator')
 subdir('relax3d')

@@ -53,3 +53,20 @@ epivae_dep = declare_dependency(link_with : epivae_lib,
   include_directories : include_directories('.'),
   dependencies : [base_dep, mesh_dep, io_dep, sparse_dep, minimize_dep, model_dep, generate_dep, relax_dep,
                   analyze_dep] + core_ext_deps)
+
+# epivaeConfig.cmake and epivaeConfigVersion.cmake under LIBDIR/cmake/epivae: find_package(epivae)
+# (a CMake project such as cellGPU), target epivae::epivae. Relocatable like epivae.pc.
+cmake_dir = get_option('libdir') / 'cmake' / 'epivae'
+cmake_conf = configuration_data({
+  'VERSION' : meson.project_version(),
+  'SOVERSION' : meson.project_version().split('.')[0],
+  'LIBDIR' : get_option('libdir'),
+  'INCLUDEDIR' : get_option('includedir'),
+  'TO_PREFIX' : run_command(find_program('python3'), '-c',
+    'import os, sys; print(os.path.relpath("/p", os.path.join("/p", sys.argv[1])))', cmake_dir,
+    check : true).stdout().strip(),
+})
+configure_file(input : 'epivaeConfig.cmake.in', output : 'epivaeConfig.cmake',
+  configuration : cmake_conf, install_dir : cmake_dir)
+import('cmake').write_basic_package_version_file(name : 'epivae', version : meson.project_version(),
+  compatibility : 'SameMajorVersion', install_dir : cmake_dir)

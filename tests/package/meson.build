@@ -18,3 +18,7 @@ install_env.set('EPIVAE_SANITIZE', get_option('b_sanitize'))
 test('install', find_program('sh'),
   args : [files('test_install.sh')],
   env : install_env, suite : 'package', timeout : 300)
+# find_package(epivae) from a tiny CMake project against the --destdir install (skipped without cmake)
+test('install_cmake', find_program('sh'),
+  args : [files('test_cmake.sh')],
+  env : install_env, suite : 'package', timeout : 300)

@@ -60,6 +60,18 @@ for h in "$I"/*.h; do
     || { cat "$W/cc.log"; fail "$(basename "$h") does not compile alone"; }
 done
 
+# the installed tools run from the installed tree as they are, with no LD_LIBRARY_PATH: their
+# RUNPATH is relative to their own place ($ORIGIN), and the destdir tree is a prefix outside the
+# system paths
+for t in epivae-generate epivae-relax3d epivae-analyze; do
+  readelf -d "$BIN/$t" | grep -q 'RUNPATH.*\[\$ORIGIN/' || fail "installed $t has no \$ORIGIN-relative RUNPATH"
+  got=$(env -u LD_LIBRARY_PATH ldd "$BIN/$t" | sed -n "s/.*libepivae.so.$MAJOR => \([^ ]*\) .*/\1/p")
+  [ -n "$got" ] && [ "$(realpath "$got")" = "$(realpath "$L/libepivae.so.$VER")" ] \
+    || fail "installed $t, run without LD_LIBRARY_PATH, loads '$got', not the installed libepivae"
+  v=$(env -u LD_LIBRARY_PATH "$BIN/$t" --version) || fail "installed $t --version does not run without LD_LIBRARY_PATH"
+  case $v in "$t $VER"|"$t $VER ("*")") ;; *) fail "installed $t --version printed '$v'" ;; esac
+done
+
 # a user's program: build, link against the installed library, run
 # shellcheck disable=SC2086
 $CC -std=c11 -Wall -Wextra -Werror -o "$W/count_cells" "$SRC/tests/package/count_cells.c" $CFLAGS $LIBS \
