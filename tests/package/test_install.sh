@@ -72,6 +72,21 @@ for t in epivae-generate epivae-relax3d epivae-analyze; do
   case $v in "$t $VER"|"$t $VER ("*")") ;; *) fail "installed $t --version printed '$v'" ;; esac
 done
 
+# the installed Python tools run the package meson installed beside them (no pip, no PYTHONPATH),
+# and epivae-import validates with the epivae-analyze of the same bin/
+PYPKG=$(find "$D" -path '*-packages/epivae/importer.py' | head -1)
+[ -n "$PYPKG" ] || fail "the Python package epivae is not installed under the prefix"
+for t in epivae-import epivae-xdmf; do
+  v=$(cd "$W" && env -u LD_LIBRARY_PATH -u PYTHONPATH "$BIN/$t" --version) || fail "installed $t --version fails"
+  [ "$v" = "$t $VER" ] || fail "installed $t --version printed '$v'"
+done
+/usr/bin/python3 -c 'import sys; sys.path.insert(0, sys.argv[1]); import epivae
+t = epivae.read_tissue(sys.argv[2]); epivae.write_text(sys.argv[3], t.box, t.positions, t.cells)' \
+  "$SRC/python" "$SRC/data/tissue_hex.h5" "$W/t.txt"
+(cd "$W" && env -u LD_LIBRARY_PATH -u PYTHONPATH -u EPIVAE_BUILD PATH=/usr/bin:/bin "$BIN/epivae-import" t.txt -o t.h5 --progress) \
+  2>"$W/import.log" || { cat "$W/import.log"; fail "installed epivae-import t.txt"; }
+grep -q "validated by $BIN/epivae-analyze" "$W/import.log" || { cat "$W/import.log"; fail "installed epivae-import did not validate with $BIN/epivae-analyze"; }
+
 # a user's program: build, link against the installed library, run
 # shellcheck disable=SC2086
 $CC -std=c11 -Wall -Wextra -Werror -o "$W/count_cells" "$SRC/tests/package/count_cells.c" $CFLAGS $LIBS \

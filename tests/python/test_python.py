@@ -3,6 +3,7 @@
 usage: test_python.py CASE   (roundtrip | tyssue | cellgpu | read | text | install)
 Environment: EPIVAE_BUILD (build folder), EPIVAE_SOURCE (source tree). Exit 77 = skipped.
 """
+import json
 import os
 import shutil
 import struct
@@ -337,7 +338,7 @@ def case_text(tmp):
     r = epivae_import(txt, ok=False)
     assert r.returncode == 2 and r.stderr.startswith("epivae-import: "), r.stderr
     r = run(sys.executable, IMPORT, "--help")
-    assert "usage: epivae-import" in r.stdout
+    assert r.stdout.startswith("Usage: epivae-import") and "--output" in r.stdout, r.stdout
 
 
 def case_install(tmp):
@@ -357,6 +358,26 @@ def case_install(tmp):
     r = subprocess.run([os.path.join(venv, "bin", "python"), "-c", code, os.path.join(SRC, "data", "tissue_hex.h5")],
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp)
     assert r.returncode == 0 and r.stdout.startswith(venv), (r.stdout, r.stderr)
+    # the console scripts: epivae-import and epivae-xdmf on the venv's PATH, and python -m epivae;
+    # run outside the checkout, the validator from PATH (an installed prefix's bin/)
+    vbin = os.path.join(venv, "bin")
+    env = dict(os.environ, PATH=os.pathsep.join([vbin, os.path.join(BUILD, "analysis"), "/usr/bin", "/bin"]))
+    env.pop("EPIVAE_BUILD", None)
+    env.pop("PYTHONPATH", None)
+    for cmd in (["epivae-import"], ["epivae-xdmf"], ["python", "-m", "epivae"]):
+        r = subprocess.run(cmd + ["--version"], capture_output=True, text=True, env=env, cwd=tmp)
+        assert r.returncode == 0 and r.stdout.strip().endswith(epivae.__version__), (cmd, r.stdout, r.stderr)
+    box, pos, cells = hexagons(4, 4, jitter=0.03, seed=6)
+    epivae.write_text(os.path.join(tmp, "t.txt"), box, pos, cells)
+    # epivae-import -o - | epivae-analyze - : the file goes down the pipe, validated on the way
+    r = subprocess.run("epivae-import t.txt -o - --progress | epivae-analyze - --json", shell=True,
+                       capture_output=True, text=True, env=env, cwd=tmp)
+    assert r.returncode == 0 and json.loads(r.stdout)["files"][0]["nc"] == 16, (r.stdout, r.stderr)
+    assert "validated by " + os.path.join(BUILD, "analysis", "epivae-analyze") in r.stderr, r.stderr
+    assert not os.path.exists(os.path.join(tmp, "-")), "epivae-import -o - wrote a file named '-'"
+    r = subprocess.run(["python", "-m", "epivae", "xdmf", "--quiet", "-o", "t.xdmf", "-"], capture_output=True,
+                       text=True, env=env, cwd=tmp, input=None, stdin=open(os.path.join(tmp, "t.txt"), "rb"))
+    assert r.returncode == 1 and r.stderr.count("\n") == 1 and "standard input" in r.stderr, r.stderr
 
 
 def main():

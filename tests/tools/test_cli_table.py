@@ -1,8 +1,10 @@
 #!/usr/bin/python3
-"""The command-line grammar of the three tools, one row a tool, one column a
-habit (issue 20's table): -h, --opt=value, a unique prefix, -oFILE, --output
-FILE, -- ending the options, -o - refused when stdout is a terminal (a pty),
---progress printing something on stderr. Prints the table with yes/no per
+"""The command-line grammar of the five tools, one column a tool, one row a
+habit (issue 20's table): -h, --version, --opt=value, a unique prefix, -oFILE,
+--output FILE, -- ending the options, -o - refused when stdout is a terminal (a
+pty), --progress printing something on stderr, a bad input file refused in one
+line naming it (exit 1, no output). The C tools from BUILD_DIR, the Python
+tools as tools/ runs them from the checkout. Prints the table with yes/no per
 cell; exits 1 on any "no". Usage: test_cli_table.py BUILD_DIR"""
 import os
 import pty
@@ -15,6 +17,10 @@ B = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.environ["EPIVAE_BUI
 GEN = os.path.join(B, "generator", "epivae-generate")
 REL = os.path.join(B, "relax3d", "epivae-relax3d")
 ANA = os.path.join(B, "analysis", "epivae-analyze")
+SRC = os.path.abspath(os.environ.get("EPIVAE_SOURCE") or os.path.join(B, ".."))
+IMP = os.path.join(SRC, "tools", "epivae-import")
+XDMF = os.path.join(SRC, "tools", "epivae-xdmf")
+BAD = os.path.join(SRC, "README.md")  # not a tissue
 T = tempfile.mkdtemp(prefix="cli-table-")
 
 
@@ -67,10 +73,17 @@ assert run([GEN] + hexargs + ["-o", "hex.h5"]).returncode == 0, "cannot make the
 os.link(os.path.join(T, "hex.h5"), os.path.join(T, "-hex.h5"))
 sweep = ["--model", "projected", "--p0-sweep", "3.7:3.8:2", "--quiet"]
 assert run([REL, "hex.h5"] + sweep + ["-o", "s.h5"]).returncode == 0, "cannot make the input sweep"
+sys.path.insert(0, os.path.join(SRC, "python"))
+import epivae  # noqa: E402
+t = epivae.read_tissue(os.path.join(T, "hex.h5"))
+epivae.write_text(os.path.join(T, "t.txt"), t.box, t.positions, t.cells)
+os.link(os.path.join(T, "t.txt"), os.path.join(T, "-t.txt"))
 
 tools = {
     "generate": dict(
         help=[GEN, "-h"],
+        version=[GEN, "--version"],
+        bad=None,  # reads no input file
         eq=([GEN, "--preset=hex", "--nx=4", "--ny=4", "--quiet", "--output=o.h5"], "o.h5"),
         prefix=([GEN, "--pres", "hex", "--nx", "4", "--ny", "4", "--qui", "-o", "o.h5"], "o.h5"),
         ofile=([GEN] + hexargs + ["-oo.h5"], "o.h5"),
@@ -84,6 +97,8 @@ tools = {
     ),
     "relax3d": dict(
         help=[REL, "-h"],
+        version=[REL, "--version"],
+        bad=([REL, BAD] + sweep + ["-o", "o.h5"], "o.h5"),
         eq=([REL, "hex.h5", "--model=projected", "--p0-sweep=3.7:3.8:2", "--quiet", "--output=o.h5"], "o.h5"),
         prefix=([REL, "hex.h5", "--mod", "projected", "--p0-s", "3.7:3.8:2", "--qui", "-o", "o.h5"], "o.h5"),
         ofile=([REL, "hex.h5"] + sweep + ["-oo.h5"], "o.h5"),
@@ -95,6 +110,8 @@ tools = {
     ),
     "analyze": dict(
         help=[ANA, "-h"],
+        version=[ANA, "--version"],
+        bad=([ANA, BAD, "-o", "o.h5"], "o.h5"),
         eq=([ANA, "s.h5", "--bins=20", "--threshold=1e-6", "--output=o.h5"], "o.h5"),
         prefix=([ANA, "s.h5", "--bin", "20", "--thr", "1e-6", "-o", "o.h5"], "o.h5"),
         ofile=([ANA, "s.h5", "-oo.h5"], "o.h5"),
@@ -103,13 +120,53 @@ tools = {
         tty=[ANA, "s.h5"],
         progress=([ANA, "hex.h5", "s.h5", "--progress"], b"file 2/2"),
     ),
+    "import": dict(
+        help=[IMP, "-h"],
+        version=[IMP, "--version"],
+        eq=([IMP, "t.txt", "--from=text", "--output=o.h5"], "o.h5"),
+        prefix=([IMP, "t.txt", "--fr", "text", "--out", "o.h5"], "o.h5"),
+        ofile=([IMP, "t.txt", "-oo.h5"], "o.h5"),
+        output=([IMP, "t.txt", "--output", "o.h5"], "o.h5"),
+        dashdash=lambda: made([IMP, "-o", "o.h5", "--", "-t.txt"], "o.h5"),
+        tty=[IMP, "t.txt"],
+        progress=([IMP, "t.txt", "--progress", "-o", "o.h5"], b"validated"),
+        bad=([IMP, BAD, "-o", "o.h5"], "o.h5"),
+    ),
+    "xdmf": dict(
+        help=[XDMF, "-h"],
+        version=[XDMF, "--version"],
+        eq=([XDMF, "hex.h5", "--every=1", "--output=o.xdmf"], "o.xdmf"),
+        prefix=([XDMF, "hex.h5", "--ev", "1", "--outp", "o.xdmf"], "o.xdmf"),
+        ofile=([XDMF, "hex.h5", "-oo.xdmf"], "o.xdmf"),
+        output=([XDMF, "hex.h5", "--output", "o.xdmf"], "o.xdmf"),
+        dashdash=lambda: made([XDMF, "-o", "o.xdmf", "--", "-hex.h5"], "o.xdmf"),
+        tty=[XDMF, "hex.h5"],
+        progress=([XDMF, "s.h5", "--progress", "-o", "o.xdmf"], b"frame 2/2"),
+        bad=([XDMF, BAD, "-o", "o.xdmf"], "o.xdmf"),
+    ),
 }
 
-columns = [("-h", "help"), ("--opt=value", "eq"), ("prefix", "prefix"), ("-oFILE", "ofile"),
-           ("--output FILE", "output"), ("--", "dashdash"), ("-o - tty", "tty"), ("--progress", "progress")]
+columns = [("-h", "help"), ("--version", "version"), ("--opt=value", "eq"), ("prefix", "prefix"), ("-oFILE", "ofile"),
+           ("--output FILE", "output"), ("--", "dashdash"), ("-o - tty", "tty"), ("--progress", "progress"),
+           ("bad input", "bad")]
 
 
 def check(kind, spec):
+    if kind == "version":  # "TOOL VERSION" or "TOOL VERSION (git describe)", on stdout
+        r = run(spec)
+        words = r.stdout.decode().split()
+        return r.returncode == 0 and words[:1] == [os.path.basename(spec[0])] and len(words) >= 2
+    if kind == "bad":  # one line "prog: FILE: problem", exit 1, no output left
+        if spec is None:
+            return True
+        cmd, out = spec
+        p = os.path.join(T, out)
+        if os.path.exists(p):
+            os.remove(p)
+        r = run(cmd)
+        lines = r.stderr.decode().splitlines()
+        return (r.returncode == 1 and len(lines) == 1 and BAD in lines[0]
+                and lines[0].startswith(os.path.basename(cmd[0]) + ": ") and not os.path.exists(p))
     if kind == "help":
         r = run(spec)
         return r.returncode == 0 and b"Usage" in r.stdout and r.stderr == b""
