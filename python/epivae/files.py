@@ -9,6 +9,7 @@ from typing import Dict, List, Optional
 import h5py
 import numpy as np
 
+from . import tables
 from .topology import FormatError, check_cells
 
 SCHEMA_VERSION = 1
@@ -82,6 +83,56 @@ class Tissue:
     def __getitem__(self, key):
         return getattr(self, key)
 
+    # --- tables (pandas, tyssue's column names: epivae.tables) and notebook display
+
+    @property
+    def vert_df(self):
+        """Vertices: x, y (pandas DataFrame, index 'vert')."""
+        return tables.vert_df(self)
+
+    @property
+    def edge_df(self):
+        """Half-edges round each cell: srce, trgt, face, dx, dy (minimum image), length."""
+        return tables.edge_df(self)
+
+    @property
+    def face_df(self):
+        """Cells: x, y (centroid, in the box), area, perimeter, num_sides."""
+        return tables.face_df(self)
+
+    def to_tyssue(self):
+        """The datasets of a tyssue planar periodic Sheet: {"vert", "edge", "face", "settings"}."""
+        return tables.to_tyssue(self)
+
+    @property
+    def d(self):
+        """The fraction of cells that are not hexagons, 1 - f6."""
+        return float(np.mean([len(c) != 6 for c in self.cells])) if self.cells else float("nan")
+
+    def _summary(self):
+        rows = [("cells", len(self.cells)), ("vertices", len(self.positions)),
+                ("box", "%.4g × %.4g" % tuple(self.box)), ("d", "%.3f" % self.d)]
+        if self.height is not None:
+            rows.append(("height", "%.4g" % self.height))
+        for k in ("producer", "source"):
+            if k in self.attrs:
+                rows.append((k, self.attrs[k]))
+        return rows
+
+    def __repr__(self):
+        h = "" if self.height is None else ", height %.4g" % self.height
+        return "Tissue(%d cells, box %.2f × %.2f, d = %.3f%s)" % (len(self.cells), self.box[0], self.box[1], self.d, h)
+
+    def _repr_html_(self):
+        return _html_table("Tissue", self._summary())
+
+
+def _html_table(title, rows):
+    import html
+    cells = "".join("<tr><th style='text-align:left'>%s</th><td style='text-align:left'>%s</td></tr>"
+                    % (html.escape(str(k)), html.escape(str(v))) for k, v in rows)
+    return "<table><caption style='text-align:left'><b>%s</b></caption>%s</table>" % (title, cells)
+
 
 def _read_tissue_group(g, path):
     box = np.asarray(_array(g, "box", path, 1, "fiu"), float)
@@ -131,6 +182,69 @@ class Sweep:
 
     def keys(self):
         return self.data.keys()
+
+    def __len__(self):
+        """The number of states (rows of /sweep)."""
+        for k in ("control", "status", "position"):
+            if k in self.data:
+                return len(self.data[k])
+        return 0
+
+    def __iter__(self):
+        """The tissues of the states, in file order: sweep.tissue(0), sweep.tissue(1), ..."""
+        return (self.tissue(k) for k in range(len(self)))
+
+    def tissue(self, k):
+        """The tissue at state k (negative k counts from the end): the input's cells with the
+        state's positions, box, height (vae) and basal positions; attrs name the state."""
+        n = len(self)
+        if not -n <= k < n:
+            raise IndexError("state %d of a sweep of %d states" % (k, n))
+        k %= n
+        if self.input is None or "position" not in self.data:
+            raise FormatError("this sweep has no input tissue or no positions")
+        model = self.attrs.get("model", "vae")
+        box = self.data["box"][k] if "box" in self.data else self.input.box
+        height = float(self.data["height"][k]) if "height" in self.data and model != "projected" else None
+        basal = self.data["position_basal"][k] if "position_basal" in self.data else None
+        attrs = {"state": k, "model": model}
+        control = self.attrs.get("control")
+        if control and "control" in self.data:
+            attrs[control] = float(self.data["control"][k])
+        if "status" in self.data:
+            attrs["status"] = self.status_codes.get(int(self.data["status"][k]), str(int(self.data["status"][k])))
+        return Tissue(box=np.asarray(box, float), positions=np.asarray(self.data["position"][k], float),
+                      cells=self.input.cells, height=height, position_basal=basal, attrs=attrs)
+
+    def to_frame(self):
+        """One row a state: the per-state scalars of /sweep, box_x, box_y and status_name (pandas)."""
+        return tables.sweep_frame(self)
+
+    def _counts(self):
+        st = np.asarray(self.data.get("status", []), int)
+        return [(self.status_codes.get(c, str(c)), int(np.sum(st == c))) for c in sorted(set(st.tolist()))]
+
+    def _summary(self):
+        control = self.attrs.get("control", "?")
+        rows = [("control", control), ("model", self.attrs.get("model", "?")), ("states", len(self))]
+        if "control" in self.data and len(self):
+            rows.append(("range", "%.6g … %.6g" % (np.min(self.data["control"]), np.max(self.data["control"]))))
+        if self.input is not None:
+            rows.append(("cells", len(self.input.cells)))
+        rows += self._counts()
+        return rows
+
+    def __repr__(self):
+        control = self.attrs.get("control", "?")
+        rng = ""
+        if "control" in self.data and len(self):
+            rng = ", %s %.4g … %.4g" % (control, np.min(self.data["control"]), np.max(self.data["control"]))
+        cells = "" if self.input is None else ", %d cells" % len(self.input.cells)
+        counts = "; " + ", ".join("%d %s" % (n, name) for name, n in self._counts()) if self._counts() else ""
+        return "Sweep(%d states%s, %s model%s%s)" % (len(self), rng, self.attrs.get("model", "?"), cells, counts)
+
+    def _repr_html_(self):
+        return _html_table("Sweep", self._summary())
 
 
 DEFAULT_STATUS_CODES = "0 converged, 1 converged with collapsed sides, 2 critical, 3 capped"
@@ -182,8 +296,14 @@ def _section(g):
             "tables": {k: _table(v) for k, v in g.items() if isinstance(v, h5py.Group)}}
 
 
-def read_analysis(path):
-    """Read an epivae-analysis file: attrs, files (one section per input, in order), table, mean_field."""
+def read_analysis(path, frames=False):
+    """Read an epivae-analysis file: attrs, files (one section per input, in order), table,
+    mean_field. Each table is {column: array}, or a pandas DataFrame with frames=True."""
+    a = _read_analysis(path)
+    return tables.analysis_frames(a) if frames else a
+
+
+def _read_analysis(path):
     with _open(path, "epivae-analysis") as f:
         out = {"attrs": attrs_dict(f), "files": [], "table": None, "mean_field": None}
         if "files" in f:

@@ -76,6 +76,9 @@ done
 # and epivae-import validates with the epivae-analyze of the same bin/
 PYPKG=$(find "$D" -path '*-packages/epivae/importer.py' | head -1)
 [ -n "$PYPKG" ] || fail "the Python package epivae is not installed under the prefix"
+for f in "$SRC"/python/epivae/*.py; do
+  [ -f "$(dirname "$PYPKG")/$(basename "$f")" ] || fail "python/epivae/$(basename "$f") is not installed (tools/meson.build)"
+done
 for t in epivae-import epivae-xdmf; do
   v=$(cd "$W" && env -u LD_LIBRARY_PATH -u PYTHONPATH "$BIN/$t" --version) || fail "installed $t --version fails"
   [ "$v" = "$t $VER" ] || fail "installed $t --version printed '$v'"

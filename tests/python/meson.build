@@ -6,6 +6,7 @@ python_cases = {
   'python-read' : 'read',
   'python-import-text' : 'text',
   'python-install' : 'install',
+  'python-tables' : 'tables',
 }
 foreach name, case : python_cases
   test(name, find_program('/usr/bin/python3'),

@@ -341,6 +341,90 @@ def case_text(tmp):
     assert r.stdout.startswith("Usage: epivae-import") and "--output" in r.stdout, r.stdout
 
 
+def case_tables(tmp):
+    """vert_df/edge_df/face_df against epivae-analyze; to_tyssue round trip; a sweep's frame,
+    states, length and iteration; analysis tables as DataFrames; short reprs."""
+    try:
+        import pandas as pd
+    except ImportError:
+        skip("no pandas (python3-pandas)")
+    data = os.path.join(SRC, "data", "tissue_d0.437.h5")
+    t = epivae.read_tissue(data)
+    r = run(ANALYZE, data, "--json")
+    a = json.loads(r.stdout)["files"][0]
+    f, e, v = t.face_df, t.edge_df, t.vert_df
+    assert list(v.columns) == ["x", "y"] and len(v) == a["nv"]
+    assert {"srce", "trgt", "face", "length"} <= set(e.columns), list(e.columns)
+    assert list(f.columns) == ["x", "y", "area", "perimeter", "num_sides"], list(f.columns)
+    assert len(f) == a["nc"] == 1024
+    # the analyzer's means and sd of the cells' areas and perimeters, and its P(n)
+    assert abs(f.area.mean() - a["area_mean"]) < 1e-9 and abs(f.area.std(ddof=0) - a["area_sd"]) < 1e-6 * a["area_sd"] + 1e-12, \
+        (f.area.mean(), f.area.std(ddof=0), a["area_mean"], a["area_sd"])
+    assert abs(f.perimeter.mean() - a["perimeter_mean"]) < 1e-9, (f.perimeter.mean(), a["perimeter_mean"])
+    pn = f.num_sides.value_counts(normalize=True)
+    assert all(abs(pn[int(n)] - p) < 1e-6 for n, p in a["P_n"].items()), (pn, a["P_n"])
+    assert abs(f.area.sum() - np.prod(t.box)) < 1e-9 * np.prod(t.box)
+    assert ((f.x >= 0) & (f.x < t.box[0]) & (f.y >= 0) & (f.y < t.box[1])).all()
+    # every half-edge has its opposite, of the same length; half the lengths make the perimeters
+    pairs = dict(zip(zip(e.srce, e.trgt), e.length))
+    assert all(abs(pairs[(b, a_)] - ln) < 1e-12 for (a_, b), ln in pairs.items())
+    assert abs(e.groupby("face").length.sum() - f.perimeter).max() < 1e-12
+    # to_tyssue: the tables of a tyssue Sheet, stored as tyssue's save_datasets does, read back
+    ds = t.to_tyssue()
+    store = os.path.join(tmp, "sheet.hf5")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # PyTables pickles the settings' dict
+        with pd.HDFStore(store, "w") as st:
+            for k in ("vert", "edge", "face", "settings"):
+                st.put(k, ds[k])
+    back = epivae.from_tyssue(store)
+    assert np.array_equal(back["box"], t.box) and np.array_equal(back["positions"], t.positions)
+    assert cells_equal(back["cells"], t.cells)
+    # without the settings, the box from the boundary-crossing edges' dx, dy
+    with pd.HDFStore(os.path.join(tmp, "nosettings.hf5"), "w") as st:
+        for k in ("vert", "edge", "face"):
+            st.put(k, ds[k])
+    back = epivae.from_tyssue(os.path.join(tmp, "nosettings.hf5"))
+    assert np.allclose(back["box"], t.box, rtol=1e-12) and cells_equal(back["cells"], t.cells)
+    # reprs
+    assert repr(t) == "Tissue(1024 cells, box 34.39 × 29.78, d = 0.438)", repr(t)
+    assert "<table>" in t._repr_html_() and "1024" in t._repr_html_()
+    # a sweep: len, iteration, the tissue at state k, the frame
+    hexfile = os.path.join(SRC, "data", "tissue_hex.h5")
+    small = os.path.join(tmp, "small.h5")
+    run(os.path.join(BUILD, "generator", "epivae-generate"), "--nx", "4", "--ny", "4", "--melt-time", "2",
+        "--relax-time", "1", "--quiet", "-o", small)
+    sw = os.path.join(tmp, "sweep.h5")
+    run(RELAX, small, "--model", "projected", "--p0-sweep", "3.7:3.9:5", "--quiet", "-o", sw)
+    s = epivae.read_sweep(sw)
+    assert len(s) == 5 and len(list(s)) == 5
+    k = 3
+    tk = s.tissue(k)
+    assert np.array_equal(tk.positions, s["position"][k]) and np.array_equal(tk.box, s["box"][k])
+    assert tk.attrs["p0"] == s["control"][k] and tk.attrs["status"] in s.status_codes.values()
+    assert np.allclose(tk.face_df.sort_index().perimeter / np.sqrt(tk.face_df.area), s["cell_p"][k], atol=1e-9), \
+        "the perimeters / sqrt(areas) of state k are not the sweep's cell_p"
+    assert np.array_equal(s.tissue(-1).positions, s["position"][4])
+    try:
+        s.tissue(5)
+        raise AssertionError("tissue(5) of 5 states")
+    except IndexError:
+        pass
+    fr = s.to_frame()
+    assert len(fr) == 5 and np.array_equal(fr["mean_p"].to_numpy(), s["mean_p"]) and "status_name" in fr
+    assert set(fr.status_name) <= set(s.status_codes.values())
+    assert len(repr(s)) < 200 and repr(s).startswith("Sweep(5 states, p0 3.7 … 3.9, projected model, 16 cells"), repr(s)
+    assert "<table>" in s._repr_html_()
+    # analysis tables as DataFrames
+    an = os.path.join(tmp, "a.h5")
+    run(ANALYZE, sw, "-o", an)
+    af = epivae.read_analysis(an, frames=True)
+    steps = af["files"][0]["tables"]["steps"]
+    assert isinstance(steps, pd.DataFrame) and len(steps) == 5 and np.array_equal(np.sort(steps.p0), np.sort(s["p0"]))
+    assert isinstance(af["table"]["files"], pd.DataFrame)
+    assert isinstance(epivae.read_analysis(an)["files"][0]["tables"]["steps"], dict)
+
+
 def case_install(tmp):
     """pip install --no-build-isolation into a venv with the system packages, offline."""
     venv = os.path.join(tmp, "venv")
