@@ -7,6 +7,7 @@ python_cases = {
   'python-import-text' : 'text',
   'python-install' : 'install',
   'python-tables' : 'tables',
+  'python-plot' : 'plot',
 }
 foreach name, case : python_cases
   test(name, find_program('/usr/bin/python3'),

@@ -425,6 +425,49 @@ def case_tables(tmp):
     assert isinstance(epivae.read_analysis(an)["files"][0]["tables"]["steps"], dict)
 
 
+def case_plot(tmp):
+    """epivae.plot: a tissue's polygons and colours, a sweep's converged line and its marked
+    critical and capped states."""
+    try:
+        import matplotlib
+        import pandas  # noqa: F401
+    except ImportError:
+        skip("no matplotlib or pandas")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import epivae.plot as P
+    t = epivae.read_tissue(os.path.join(SRC, "data", "tissue_d0.437.h5"))
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3)
+    pc = P.tissue(ax1, t, color="num_sides")
+    sides = np.array([len(c) for c in t.cells])
+    polys = pc.get_paths()
+    assert len(polys) >= len(t.cells), (len(polys), len(t.cells))
+    # the cells' own copies and their images, every one coloured by its sidedness
+    fc = pc.get_facecolors()
+    assert {tuple(np.round(c, 6)) for c in fc} == {tuple(np.round(matplotlib.colors.to_rgba(P.side_color(n)), 6))
+                                                    for n in set(sides.tolist())}
+    n4 = int((sides == 4).sum())
+    outlined = [c for c in ax1.collections[1:]]
+    assert (len(outlined) == 1 and len(outlined[0].get_paths()) >= n4) if n4 else not outlined
+    assert ax1.get_xlim() == (0, t.box[0]) and ax1.get_ylim() == (0, t.box[1])
+    pc = P.tissue(ax2, t, color="area", colorbar=True)
+    vals = pc.get_array()
+    assert abs(vals.min() - t.face_df.area.min()) < 1e-12 and abs(vals.max() - t.face_df.area.max()) < 1e-12
+    # a sweep table with a critical and a capped state, shuffled: drawn in order of p0
+    tab = {"control": np.array([3.8, 3.6, 3.7, 3.9, 3.75]), "mean_p": np.array([3.85, 3.8, 3.81, 3.9, 3.82]),
+           "status": np.array([0, 0, 2, 0, 3])}
+    line = P.sweep(ax3, tab, y="mean_p", color="k", label="s")
+    assert list(line.get_xdata()) == [3.6, 3.8, 3.9] and list(line.get_ydata()) == [3.8, 3.85, 3.9]
+    marked = {l.get_marker(): list(l.get_xdata()) for l in ax3.lines[1:]}
+    assert marked == {"+": [3.7], "x": [3.75]}, marked
+    assert sorted(l.get_label() for l in ax3.lines) == ["capped", "critical", "s"]
+    ax3.clear()
+    P.sweep(ax3, tab, marks={"critical": "x", "capped": "x"}, mark_labels=False)
+    assert [list(l.get_xdata()) for l in ax3.lines[1:]] == [[3.7, 3.75]]
+    fig.savefig(os.path.join(tmp, "plot.png"))
+    plt.close(fig)
+
+
 def case_install(tmp):
     """pip install --no-build-isolation into a venv with the system packages, offline."""
     venv = os.path.join(tmp, "venv")

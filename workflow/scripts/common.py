@@ -11,6 +11,7 @@ import functools
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -25,6 +26,10 @@ import numpy as np  # noqa: E402
 # source tree so that the figures never depend on an installed copy of another version.
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
 import epivae  # noqa: E402
+import epivae.plot  # noqa: E402
+# drawing (python/epivae/geometry.py, plot.py): cells made contiguous, sidedness colours
+from epivae import cell_polygons, unwrap  # noqa: E402,F401
+from epivae.plot import SIDE_COLORS, side_color  # noqa: E402,F401
 
 # ---------------------------------------------------------------- closed forms (main text, SM III)
 Q6 = 2 ** 1.5 * 3 ** 0.25                      # perimeter of the unit-area regular hexagon
@@ -124,17 +129,6 @@ def read_sweep(path):
     return _read(epivae.read_sweep, path)
 
 
-def unwrap(poly, box):
-    """Vertex coordinates [n,2] of one cell made contiguous by the minimum image (around vertex 0)."""
-    d = poly - poly[0]
-    d -= box * np.round(d / box)
-    return poly[0] + d
-
-
-def cell_polygons(pos, cells, box):
-    return [unwrap(pos[c], box) for c in cells]
-
-
 def save(fig, out):
     """Write OUT.png and OUT.pdf."""
     d = os.path.dirname(out)
@@ -150,15 +144,6 @@ def config_note(fig, sp, extra=""):
     """A small footer naming the configuration (figures from 'quick' are not the paper's resolution)."""
     fig.text(0.995, 0.003, f"epivae, configuration '{sp['config']}'" + (f"; {extra}" if extra else ""),
              ha="right", va="bottom", fontsize=6, color="0.45")
-
-
-# sidedness colours (Fig. S1, snapshots)
-SIDE_COLORS = {3: "#000000", 4: "#d62728", 5: "#1f77b4", 6: "#e8e8e8", 7: "#2ca02c", 8: "#9467bd",
-               9: "#8c564b", 10: "#e377c2"}
-
-
-def side_color(n):
-    return SIDE_COLORS.get(int(n), "#7f7f7f")
 
 
 def finite(x):
@@ -225,6 +210,29 @@ def log_xi_axis(ax):
     ax.set_xticks(ticks)
     ax.set_xticklabels([f"{t:g}" for t in ticks])
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+MADE_BY = re.compile(r"epivae \S+ \(commit [^)]*\)")
+
+
+def write_page(path, text):
+    """Write a tracked page (values.md, ensemble.md) only when its content changes beyond the
+    'epivae VERSION (commit C)' of made_by(): a run from another commit with the same numbers
+    leaves the checkout clean. Returns whether the file was written."""
+    try:
+        with open(path) as fh:
+            old = fh.read()
+    except OSError:
+        old = None
+    if old is not None and MADE_BY.sub("", old) == MADE_BY.sub("", text):
+        os.utime(path)  # newer than its inputs for make-like tools (Snakemake), content as it was
+        return False
+    d = os.path.dirname(path)
+    if d:
+        os.makedirs(d, exist_ok=True)
+    with open(path, "w") as fh:
+        fh.write(text)
+    return True
 
 
 def made_by(bin_dir):

@@ -176,5 +176,4 @@ for srow in samples:
     w(f"| {name} | {cell(num(srow, 'd'), 4)} | {cell(num(srow, 'p4'), 4)} | {int(num(srow, 'n_quads'))} | "
       f"{cell(num(srow, 'q_min'), 4)} | {cell(num(srow, 'q_star'), 5)} | {int(num(srow, 'n_critical'))} | "
       f"{int(num(srow, 'n_capped'))} |")
-with open(sp["page"], "w") as f:
-    f.write("\n".join(out) + "\n")
+C.write_page(sp["page"], "\n".join(out) + "\n")

@@ -2,7 +2,6 @@
 """Fig. S1: disordered samples (cells coloured by sidedness, quadrilaterals highlighted) and their
 sidedness distributions P(n). Reads the tissues and their epivae-analyze outputs."""
 import numpy as np
-from matplotlib.collections import PolyCollection
 from matplotlib.patches import Patch
 
 import common as C
@@ -15,32 +14,12 @@ fig, axes = C.plt.subplots(2, n, figsize=(3.3 * n, 6.4), gridspec_kw={"height_ra
 letters = "abcdefghi"
 for i, lv in enumerate(levels):
     tissue = C.read_tissue(lv["tissue"])
-    box, pos, cells = tissue.box, tissue.positions, tissue.cells
-    polys = C.cell_polygons(pos, cells, box)
+    cells = tissue.cells
     sides = np.array([len(c) for c in cells])
     a = C.analysis(lv["analysis"])
     ax = axes[0, i]
-    # draw every cell and its periodic images near the box so the square is filled
-    verts, cols, lws, ecs = [], [], [], []
-    for p, s in zip(polys, sides):
-        for sx in (-1, 0, 1):
-            for sy in (-1, 0, 1):
-                q = p + np.array([sx * box[0], sy * box[1]])
-                if q[:, 0].max() < 0 or q[:, 0].min() > box[0] or q[:, 1].max() < 0 or q[:, 1].min() > box[1]:
-                    continue
-                verts.append(q)
-                cols.append(C.side_color(s))
-                lws.append(1.6 if s == 4 else 0.4)
-                ecs.append("#d62728" if s == 4 else "0.25")
-    pc = PolyCollection(verts, facecolors=cols, edgecolors=ecs, linewidths=lws)
-    ax.add_collection(pc)
-    # quadrilaterals on top with a thick outline
-    quads = [v for v, s in zip(verts, [c for c in cols]) if s == C.side_color(4)]
-    if quads:
-        ax.add_collection(PolyCollection(quads, facecolors="none", edgecolors="#d62728", linewidths=1.8))
-    ax.set_xlim(0, box[0])
-    ax.set_ylim(0, box[1])
-    ax.set_aspect("equal")
+    # every cell and its periodic images near the box, so the square is filled; quadrilaterals outlined
+    C.epivae.plot.tissue(ax, tissue, color="num_sides")
     ax.set_xticks([])
     ax.set_yticks([])
     nq = int((sides == 4).sum())

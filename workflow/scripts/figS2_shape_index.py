@@ -24,9 +24,9 @@ for i, lv in enumerate(levels):
 for lv, a, st, ok, col in data:
     lab = f"{lv['name']} (d = {a['d']:.3f})"
     for ax, l2 in ((ax_a, f"{lab}: q_min = {a['q_min']:.3f}"), (ax_b, lab)):
-        ax.plot(st["p0"][ok], st["mean_p"][ok], "o-", ms=2.5, lw=0.8, color=col, label=l2)
-        if (~ok).any():
-            ax.plot(st["p0"][~ok], st["mean_p"][~ok], "x", color=col, ms=5)
+        # critical and capped states: one cross
+        C.epivae.plot.sweep(ax, st, y="mean_p", x="p0", color=col, label=l2,
+                            marks={"critical": "x", "capped": "x"}, mark_labels=False)
     dev = np.maximum(st["dev_mean"][ok], 1e-16)
     ax_c.semilogy(st["p0"][ok], dev, "o-", ms=2.5, lw=0.8, color=col, label=f"{lab}: q* = {a['q_star']:.3f}")
     dmax = np.maximum(st["dev_max"][ok], 1e-16)

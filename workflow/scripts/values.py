@@ -174,7 +174,7 @@ w("The two branches Ξ− and Ξ+ separately carry the O(T) asymmetry of the exp
 w("")
 w(f"Hexagonal closed forms: ξ* = q6/4 = {C.xi_star(C.Q6):.6f}, S0* = 3·2^(−1/3) q6^(2/3) = {C.s0_star(C.Q6):.6f}.")
 w("")
-os.makedirs(os.path.dirname(sp["out"]) or ".", exist_ok=True)
-with open(sp["out"], "w") as fh:
-    fh.write("\n".join(lines) + "\n")
-print(f"wrote {sp['out']}")
+if C.write_page(sp["out"], "\n".join(lines) + "\n"):
+    print(f"wrote {sp['out']}")
+else:
+    print(f"{sp['out']}: unchanged but for the commit it names: left as it is")
