@@ -16,6 +16,7 @@ static const char *prog = "epivae-relax3d";
 
 #define STR_(x) #x
 #define STR(x) STR_(x) /* a macro's value as a string literal */
+#define CK_INTERVAL 60 /* seconds; defined before usage() so that STR(CK_INTERVAL) is its value */
 
 static void usage(FILE *f)
 {
@@ -83,7 +84,6 @@ static void usage(FILE *f)
             prog);
 }
 
-#define CK_INTERVAL 60 /* seconds */
 
 typedef struct report_ctx {
     ev_progress prog;

@@ -51,7 +51,10 @@ def entries(help_text):
 def analyse(help_text):
     body = help_text.split("\n", 1)[1] if help_text.startswith("Usage") else help_text
     longs, shorts = [], []
-    for o in OPT.findall(help_text):
+    # the options are those of the option list (lines that start with an option), not every
+    # word of the prose that looks like one ("Long options take --opt=value")
+    listed = "\n".join(l for l in help_text.splitlines() if re.match(r"\s+-", l))
+    for o in OPT.findall(listed):
         lst = longs if o.startswith("--") else shorts
         if o not in lst and o != "-":
             lst.append(o)

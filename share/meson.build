@@ -10,19 +10,21 @@ epivae_tools = {
   'epivae-import' : [files('../tools/epivae-import'), 'make an epivae tissue from tyssue, cellGPU or text'],
 }
 epivae_completions = []
+epivae_man_pages = []
 foreach name, t : epivae_tools
   if help2man.found()
-    # --version-string: the Python tools' --version differs (epivae-xdmf has none)
-    custom_target(name + '.1', output : name + '.1',
-      command : [help2man, '--no-info', '--locale=C.UTF-8', '--version-string=' + meson.project_version(),
+    # --version-string: the project's version (the C tools add their git describe); make-man.py adds
+    # the OPTIONS section help2man makes only under a heading 'Options:'
+    epivae_man_pages += custom_target(name + '.1', output : name + '.1',
+      command : [python3, files('make-man.py'), help2man, '--no-info', '--locale=C.UTF-8', '--version-string=' + meson.project_version(),
                  '--name=' + t[1], '--output=@OUTPUT@', t[0]],
+      depend_files : epivae_py_sources,
       build_by_default : true, install : true,
       install_dir : get_option('mandir') / 'man1')
   endif
-  if name in ['epivae-generate', 'epivae-relax3d', 'epivae-analyze']
-    epivae_completions += custom_target(name + '-completion', output : name,
-      command : [python3, files('make-completion.py'), name, t[0], '@OUTPUT@'],
-      build_by_default : true, install : true,
-      install_dir : get_option('datadir') / 'bash-completion' / 'completions')
-  endif
+  epivae_completions += custom_target(name + '-completion', output : name,
+    command : [python3, files('make-completion.py'), name, t[0], '@OUTPUT@'],
+    depend_files : epivae_py_sources,
+    build_by_default : true, install : true,
+    install_dir : get_option('datadir') / 'bash-completion' / 'completions')
 endforeach

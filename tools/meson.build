@@ -4,10 +4,10 @@
 install_data('epivae-xdmf', 'epivae-import', install_dir : get_option('bindir'),
   install_mode : 'rwxr-xr-x')
 py_inst = import('python').find_installation('/usr/bin/python3')
-py_inst.install_sources(files('../python/epivae/__init__.py', '../python/epivae/__main__.py',
+epivae_py_sources = files('../python/epivae/__init__.py', '../python/epivae/__main__.py',
     '../python/epivae/cellgpu.py', '../python/epivae/cli.py', '../python/epivae/files.py',
     '../python/epivae/geometry.py', '../python/epivae/importer.py', '../python/epivae/plot.py',
     '../python/epivae/tables.py',
     '../python/epivae/text.py',
-    '../python/epivae/topology.py', '../python/epivae/tyssue.py', '../python/epivae/xdmf.py'),
-  subdir : 'epivae', pure : true)
+    '../python/epivae/topology.py', '../python/epivae/tyssue.py', '../python/epivae/xdmf.py')
+py_inst.install_sources(epivae_py_sources, subdir : 'epivae', pure : true)

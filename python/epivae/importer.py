@@ -90,7 +90,7 @@ _positive.__name__ = "a positive number"
 
 
 def parser():
-    p = cli.Parser(PROG, __doc__.split("\n", 2)[2])
+    p = cli.Parser(PROG, __doc__.split("\n", 2)[2], usage="%(prog)s INPUT -o OUT [options]")
     p.add_argument("input", metavar="INPUT", help="a tyssue store, cellGPU database or text file ('-': standard input)")
     p.add_argument("-o", "--output", metavar="OUT", required=True,
                    help="the epivae tissue file to write ('-': standard output, refused when it is a terminal)")

@@ -143,7 +143,7 @@ def write_xdmf(off, vx, frames, out, data_path, progress=False):
 
 
 def parser():
-    p = cli.Parser(PROG, __doc__.split("\n", 2)[2])
+    p = cli.Parser(PROG, __doc__.split("\n", 2)[2], usage="%(prog)s FILE [-o OUT.xdmf] [options]")
     p.add_argument("input", metavar="FILE", help="an epivae tissue or sweep file ('-': standard input)")
     p.add_argument("-o", "--output", metavar="OUT", help="the XDMF file (default: FILE with .xdmf)")
     p.add_argument("--every", metavar="K", type=int, default=1,

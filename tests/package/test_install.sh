@@ -119,24 +119,29 @@ if [ "$HELP2MAN" = yes ]; then
   for t in epivae-generate epivae-relax3d epivae-analyze epivae-xdmf epivae-import; do
     [ -f "$MAN/$t.1" ] || fail "no man page $MAN/$t.1"
     grep -q "^\.TH $(echo "$t" | tr '[:lower:]' '[:upper:]') \"1\" .* \"$t $VER\"" "$MAN/$t.1" || fail "$t.1 has no .TH line for $t $VER"
+    grep -q "^\.SH SYNOPSIS$" "$MAN/$t.1" && grep -q "^\.SH OPTIONS$" "$MAN/$t.1" || fail "$t.1 lacks SYNOPSIS or OPTIONS"
   done
   grep -q -- 'p0\\-sweep' "$MAN/epivae-relax3d.1" || fail "epivae-relax3d.1 does not describe --p0-sweep"
 fi
 
 # bash completions: every long option of each tool's --help, and they complete
-for t in epivae-generate epivae-relax3d epivae-analyze; do
+for t in epivae-generate epivae-relax3d epivae-analyze epivae-import epivae-xdmf; do
   c=$COMP/$t
   [ -f "$c" ] || fail "no completion $c"
   bash -n "$c" || fail "$c is not valid bash"
   words=$(sed -n 's/.*compgen -W "\(--[^"]*\)".*/\1/p' "$c")
   [ -n "$words" ] || fail "$c lists no options"
-  for o in $("$BIN/$t" --help | grep -o -- '--[A-Za-z0-9][A-Za-z0-9-]*' | sort -u); do
+  # the options of the option list (lines that start with one), not the prose's "--opt=value"
+  for o in $("$BIN/$t" --help | grep -E '^[[:space:]]+-' | grep -o -- '--[A-Za-z0-9][A-Za-z0-9-]*' | sort -u); do
     case " $words " in *" $o "*) ;; *) fail "$t --help names $o, its completion does not" ;; esac
   done
+  case " $words " in *" --opt "*) fail "$c offers --opt, a word of the help's prose" ;; esac
   fn=_$(echo "$t" | tr - _)
   got=$(bash -c '. "$1"; COMP_WORDS=("$2" --ver); COMP_CWORD=1; '"$fn"'; echo "${COMPREPLY[*]}"' sh "$c" "$t")
   [ "$got" = "--version" ] || fail "$t --ver<TAB> completes to '$got'"
 done
+got=$(bash -c '. "$1"; COMP_WORDS=(epivae-import x.h5 --from ""); COMP_CWORD=3; _epivae_import; echo "${COMPREPLY[*]}"' sh "$COMP/epivae-import")
+[ "$got" = "tyssue cellgpu text" ] || fail "epivae-import --from <TAB> completes to '$got'"
 got=$(bash -c '. "$1"; COMP_WORDS=(epivae-relax3d x.h5 --model ""); COMP_CWORD=3; _epivae_relax3d; echo "${COMPREPLY[*]}"' sh "$COMP/epivae-relax3d")
 [ "$got" = "vae projected" ] || fail "epivae-relax3d --model <TAB> completes to '$got'"
 got=$(bash -c '. "$1"; COMP_WORDS=(epivae-generate --preset d0.2); COMP_CWORD=2; _epivae_generate; echo "${COMPREPLY[*]}"' sh "$COMP/epivae-generate")

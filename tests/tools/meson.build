@@ -11,3 +11,9 @@ test('cli_table', find_program('/usr/bin/python3'), args : [files('test_cli_tabl
 test('command_reproduces', find_program('/usr/bin/python3'),
   args : [files('test_command.py'), meson.project_build_root()],
   depends : [epivae_generate, relax3d_exe, epivae_analyze], env : test_env, suite : 'tools', timeout : 300)
+# Every tool's --help (no unexpanded macro or placeholder), man page (SYNOPSIS, OPTIONS with every listed
+# option) and completion (exactly the listed options).
+test('help_man_completion', find_program('/usr/bin/python3'),
+  args : [files('test_help.py'), meson.project_build_root(), meson.project_source_root()],
+  depends : [epivae_generate, relax3d_exe, epivae_analyze] + epivae_completions + epivae_man_pages,
+  env : test_env, suite : 'tools', timeout : 120)

@@ -216,23 +216,26 @@ MADE_BY = re.compile(r"epivae \S+ \(commit [^)]*\)")
 
 
 def write_page(path, text):
-    """Write a tracked page (values.md, ensemble.md) only when its content changes beyond the
-    'epivae VERSION (commit C)' of made_by(): a run from another commit with the same numbers
-    leaves the checkout clean. Returns whether the file was written."""
+    """Write a tracked page (values.md, ensemble.md), keeping the text it has (on disk, or else as
+    committed: Snakemake removes a job's outputs before running it) when the new one differs only
+    in the 'epivae VERSION (commit C)' of made_by(): a run from another commit with the same
+    numbers leaves the checkout clean. Returns whether the content changed."""
+    old = None
     try:
         with open(path) as fh:
             old = fh.read()
     except OSError:
-        old = None
-    if old is not None and MADE_BY.sub("", old) == MADE_BY.sub("", text):
-        os.utime(path)  # newer than its inputs for make-like tools (Snakemake), content as it was
-        return False
+        folder = os.path.dirname(os.path.abspath(path))
+        r = subprocess.run(["git", "show", "HEAD:./" + os.path.basename(path)], cwd=folder,
+                           capture_output=True, text=True) if os.path.isdir(folder) else None
+        old = r.stdout if r is not None and r.returncode == 0 else None
+    same = old is not None and MADE_BY.sub("", old) == MADE_BY.sub("", text)
     d = os.path.dirname(path)
     if d:
         os.makedirs(d, exist_ok=True)
     with open(path, "w") as fh:
-        fh.write(text)
-    return True
+        fh.write(old if same else text)
+    return not same
 
 
 def made_by(bin_dir):
