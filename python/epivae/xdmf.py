@@ -103,23 +103,14 @@ def write_xdmf(off, vx, frames, out, data_path, progress=False):
     rel = os.path.basename(data_path)
     with cli.Output(PROG, data_path) as data:
         g = h5py.File(data.tmp, "w")
-        for k, (t, box, pos, basal, h, cd) in enumerate(frames):
-            box = np.asarray(box)
-            pts = unwrap_cells(box, pos, off, vx)
-            prism = h is not None and np.isfinite(h)
-            if prism:
-                bpts = unwrap_cells(box, basal, off, vx) if basal is not None else pts
-                xyz = np.vstack([np.c_[bpts, np.zeros(len(bpts))], np.c_[pts, np.full(len(pts), h)]])
-            else:
-                xyz = np.c_[pts, np.zeros(len(pts))]
-            topo, owner = faces(off, len(vx), prism)
+        for k, fr in enumerate(frames):
+            xyz, topo, owner, fields = frame_mesh(off, vx, fr)
+            t, cd = fr[0], fr[5]
             base = "frame%05d" % k
             g[base + "/points"] = xyz
             g[base + "/topology"] = topo
-            g[base + "/cell"] = owner
-            g[base + "/sides"] = np.diff(off)[owner]
-            for name, vals in cd.items():
-                g[base + "/" + name] = np.asarray(vals)[owner]
+            for name, vals in fields.items():
+                g[base + "/" + name] = vals
             grid = ET.SubElement(coll, "Grid", Name=base, GridType="Uniform")
             ET.SubElement(grid, "Time", Value=repr(t))
             top = ET.SubElement(grid, "Topology", TopologyType="Mixed", NumberOfElements=str(len(owner)))
@@ -142,10 +133,93 @@ def write_xdmf(off, vx, frames, out, data_path, progress=False):
         o.commit()
 
 
+VTK_POLYGON, VTK_QUAD = 7, 9
+
+
+def vtu_text(xyz, topo, owner, celldata):
+    """A VTK XML UnstructuredGrid (ASCII) of the faces of the mixed-topology array `topo`
+    (polygons: 3, n, indices; quads: 5, four indices), cell data per face."""
+    conn, ends, types = [], [], []
+    i = 0
+    while i < len(topo):
+        if topo[i] == 3:
+            n = int(topo[i + 1])
+            conn += topo[i + 2:i + 2 + n].tolist()
+            types.append(VTK_POLYGON)
+            i += 2 + n
+        else:
+            conn += topo[i + 1:i + 5].tolist()
+            types.append(VTK_QUAD)
+            i += 5
+        ends.append(len(conn))
+
+    def arr(name, kind, values, comps=1):
+        fmt = "%.17g" if kind.startswith("Float") else "%d"
+        body = " ".join(fmt % v for v in np.asarray(values).ravel())
+        ncomp = ' NumberOfComponents="%d"' % comps if comps > 1 else ""
+        return '<DataArray type="%s" Name="%s"%s format="ascii">%s</DataArray>' % (kind, name, ncomp, body)
+
+    data = [arr(name, "Int64" if name in ("cell", "sides") else "Float64", vals) for name, vals in celldata.items()]
+    return "\n".join([
+        '<?xml version="1.0"?>',
+        '<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">',
+        "<UnstructuredGrid>",
+        '<Piece NumberOfPoints="%d" NumberOfCells="%d">' % (len(xyz), len(types)),
+        "<Points>", arr("Points", "Float64", xyz, 3), "</Points>",
+        "<Cells>", arr("connectivity", "Int64", conn), arr("offsets", "Int64", ends),
+        arr("types", "UInt8", types), "</Cells>",
+        '<CellData Scalars="cell">'] + data + ["</CellData>", "</Piece>", "</UnstructuredGrid>", "</VTKFile>", ""])
+
+
+def frame_mesh(off, vx, frame):
+    """(points [n, 3], mixed topology, face owner, cell data per face) of one frame."""
+    t, box, pos, basal, h, cd = frame
+    box = np.asarray(box)
+    pts = unwrap_cells(box, pos, off, vx)
+    prism = h is not None and np.isfinite(h)
+    if prism:
+        bpts = unwrap_cells(box, basal, off, vx) if basal is not None else pts
+        xyz = np.vstack([np.c_[bpts, np.zeros(len(bpts))], np.c_[pts, np.full(len(pts), h)]])
+    else:
+        xyz = np.c_[pts, np.zeros(len(pts))]
+    topo, owner = faces(off, len(vx), prism)
+    data = {"cell": owner, "sides": np.diff(off)[owner]}
+    data.update({name: np.asarray(vals)[owner] for name, vals in sorted(cd.items())})
+    return xyz, topo, owner, data
+
+
+def write_vtk(off, vx, frames, out):
+    """OUT.vtu: one frame (VTK XML UnstructuredGrid, polygons and quads); OUT.pvd: a time series,
+    one OUT_NNNNN.vtu a frame beside it."""
+    def one(path, frame):
+        xyz, topo, owner, data = frame_mesh(off, vx, frame)
+        with cli.Output(PROG, path, suffix=".vtu") as o:
+            with open(o.tmp, "w") as fh:
+                fh.write(vtu_text(xyz, topo, owner, data))
+            o.commit()
+
+    if out.endswith(".vtu"):
+        one(out, frames[-1])
+        return
+    stem = os.path.splitext(out)[0]
+    rows = []
+    for k, fr in enumerate(frames):
+        name = "%s_%05d.vtu" % (stem, k)
+        one(name, fr)
+        rows.append('<DataSet timestep="%r" part="0" file="%s"/>' % (fr[0], os.path.basename(name)))
+    with cli.Output(PROG, out, suffix=".pvd") as o:
+        with open(o.tmp, "w") as fh:
+            fh.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n'
+                     + "\n".join(rows) + "\n</Collection>\n</VTKFile>\n")
+        o.commit()
+
+
 def parser():
     p = cli.Parser(PROG, __doc__.split("\n", 2)[2], usage="%(prog)s FILE [-o OUT.xdmf] [options]")
     p.add_argument("input", metavar="FILE", help="an epivae tissue or sweep file ('-': standard input)")
-    p.add_argument("-o", "--output", metavar="OUT", help="the XDMF file (default: FILE with .xdmf)")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="the XDMF file (default: FILE with .xdmf); OUT.vtu: a VTK XML file of the (last) "
+                        "frame instead, OUT.pvd: a VTK time series (one OUT_NNNNN.vtu a frame)")
     p.add_argument("--every", metavar="K", type=int, default=1,
                    help="a sweep: one frame per K-th step (default 1)")
     cli.add_progress(p)
@@ -164,6 +238,13 @@ def main(argv):
     out = a.output or os.path.splitext(a.input)[0] + ".xdmf"
     with cli.Input(PROG, a.input) as src:
         off, vx, frames = frames_of(src.path, src.name, a.every)
+    if out.endswith((".vtu", ".pvd")):
+        write_vtk(off, vx, frames, out)
+        if not a.quiet:
+            sys.stderr.write("%s: wrote %s (%d frame%s, %d cells)\n"
+                             % (PROG, out, len(frames) if out.endswith(".pvd") else 1,
+                                "s" * (out.endswith(".pvd") and len(frames) != 1), len(off) - 1))
+        return 0
     write_xdmf(off, vx, frames, out, out + ".h5", progress=a.progress)
     if not a.quiet:
         sys.stderr.write("%s: wrote %s (%d frame%s, %d cells) and %s\n"

@@ -22,3 +22,10 @@ PY
   [ "$n" = 64 ] || { echo "ParaView reads $n cells, expected 64"; exit 1; }
   echo "ParaView opens it: $n cells"
 fi
+# VTK for meshio: a tissue as .vtu, a sweep as .pvd; read back by meshio (check_vtu.py; skipped without it)
+relax=${EPIVAE_BUILD:?}/relax3d/epivae-relax3d
+"$relax" "$dir/t.h5" --model projected --p0-sweep 3.7:3.9:3 --perturb 1e-3 --quiet -o "$dir/s.h5"
+/usr/bin/python3 "$xdmf" "$dir/t.h5" -o "$dir/t.vtu" --quiet
+/usr/bin/python3 "$xdmf" "$dir/s.h5" -o "$dir/s.pvd" --quiet
+/usr/bin/python3 "$(dirname "$check")/check_vtu.py" "$dir/t.h5" "$dir/t.vtu" "$dir/s.h5" "$dir/s.pvd" "${EPIVAE_SOURCE:?}" \
+  || { rc=$?; [ "$rc" = 77 ] || exit "$rc"; }
