@@ -8,8 +8,8 @@ Two layouts, both from cellGPU's source (sussmanLab/cellGPU):
   vertex), "cellPosition" [rec, 2 Nc], "cellType" [rec, Nc], "time" [rec, 1].
 * src/databases/DatabaseNetCDFAVM.cpp (NetCDF, until 2025): variables "BoxMatrix" [rec, 4],
   "pos" [rec, 2 Nv], "Vneighs" and "VertexCellNeighbors" [rec, 3 Nv], "cellPositions", "time".
-  Written through the legacy netCDF C++ API, i.e. classic netCDF (read here by a small reader
-  of the classic format), or netCDF-4 (HDF5) when the file was converted.
+  Written through the legacy netCDF C++ API, i.e. classic netCDF (read here by
+  scipy.io.netcdf_file), or netCDF-4 (HDF5) when the file was converted.
 
 Cells are not stored: each cell's vertices are those listing it among their three cells,
 put in order along the sides (a side joins two vertices and borders the cells they share)
@@ -17,7 +17,6 @@ and oriented counter-clockwise. The box matrix must be diagonal (x12 = x21 = 0):
 box is a rectangle, so sheared boxes are refused.
 """
 import os
-import struct
 
 import numpy as np
 
@@ -29,81 +28,15 @@ LAYOUTS = (
     ("BoxMatrix", "pos", "Vneighs", "VertexCellNeighbors"),
 )
 
-_NC_TYPES = {1: ">i1", 2: "S1", 3: ">i2", 4: ">i4", 5: ">f4", 6: ">f8"}
-
-
 def read_netcdf_classic(path):
-    """Variables of a classic (CDF-1/CDF-2) netCDF file as numpy arrays, record dimension first."""
-    with open(path, "rb") as fh:
-        buf = fh.read()
-    if buf[:3] != b"CDF" or buf[3] not in (1, 2):
-        raise FormatError("%s: not a classic netCDF file (CDF-1 or CDF-2)" % path)
-    off_size = 4 if buf[3] == 1 else 8
-    p = [4]
-
-    def take(fmt):
-        v = struct.unpack_from(fmt, buf, p[0])
-        p[0] += struct.calcsize(fmt)
-        return v[0] if len(v) == 1 else v
-
-    def name():
-        n = take(">i")
-        s = buf[p[0]:p[0] + n].decode("utf-8", "replace")
-        p[0] += (n + 3) // 4 * 4
-        return s
-
-    def skip_attrs():
-        tag, n = take(">ii")
-        for _ in range(n if tag == 0x0C else 0):
-            name()
-            t, m = take(">ii")
-            size = np.dtype(_NC_TYPES[t]).itemsize * m
-            p[0] += (size + 3) // 4 * 4
-
+    """Variables of a classic (CDF-1/CDF-2) netCDF file as numpy arrays, record dimension first
+    (scipy.io.netcdf_file; Debian python3-scipy)."""
+    from scipy.io import netcdf_file
     try:
-        numrecs = take(">i")
-        tag, n = take(">ii")
-        dims = []
-        for _ in range(n if tag == 0x0A else 0):
-            dims.append((name(), take(">i")))
-        skip_attrs()
-        tag, n = take(">ii")
-        variables = []
-        for _ in range(n if tag == 0x0B else 0):
-            vname = name()
-            nd = take(">i")
-            dimids = [take(">i") for _ in range(nd)]
-            skip_attrs()
-            t, vsize = take(">ii")
-            begin = take(">i" if off_size == 4 else ">q")
-            variables.append((vname, dimids, _NC_TYPES[t], vsize, begin))
-    except (struct.error, KeyError):
-        raise FormatError("%s: damaged netCDF header" % path) from None
-    is_rec = [d[1] == 0 for d in dims]
-    recvars = [v for v in variables if v[1] and is_rec[v[1][0]]]
-    recsize = sum(v[3] for v in recvars)
-    if len(recvars) == 1:
-        recsize = int(np.prod([dims[d][1] for d in recvars[0][1][1:]])) * np.dtype(recvars[0][2]).itemsize
-    out = {}
-    for vname, dimids, dt, vsize, begin in variables:
-        item = np.dtype(dt).itemsize
-        if dimids and is_rec[dimids[0]]:
-            shape = [dims[d][1] for d in dimids[1:]]
-            count = int(np.prod(shape))
-            rows = []
-            for r in range(numrecs):
-                a = begin + r * recsize
-                if a + count * item > len(buf):
-                    raise FormatError("%s: truncated netCDF data (variable %s)" % (path, vname))
-                rows.append(np.frombuffer(buf, dt, count, a))
-            out[vname] = np.array(rows).reshape([numrecs] + shape)
-        else:
-            shape = [dims[d][1] for d in dimids]
-            count = int(np.prod(shape))
-            if begin + count * item > len(buf):
-                raise FormatError("%s: truncated netCDF data (variable %s)" % (path, vname))
-            out[vname] = np.frombuffer(buf, dt, count, begin).reshape(shape).copy()
-    return out
+        with netcdf_file(path, "r", mmap=False) as f:
+            return {k: np.array(v[...]) for k, v in f.variables.items()}
+    except (TypeError, ValueError, IndexError, OSError, EOFError) as e:
+        raise FormatError("%s: not a readable classic netCDF file (%s)" % (path, str(e).strip() or type(e).__name__)) from None
 
 
 def _load(path):

@@ -122,7 +122,7 @@ def read_input(path, name, kind, box=None, record=-1):
     except FormatError as e:
         raise cli.Failure(str(e).replace(path, name))
     except ImportError as e:
-        raise cli.Failure("%s: reading %s needs %s (Debian: python3-pandas python3-tables)" % (name, kind, e.name))
+        raise cli.Failure("%s: reading %s needs the Python module %s (Debian: python3-%s)" % (name, kind, e.name, e.name))
     return d
 
 

@@ -279,6 +279,36 @@ def case_cellgpu(tmp):
         assert all(same_cycle(a, b) for a, b in zip(t.cells, cells)), "cells differ"
         assert t.attrs["source"] == "cellGPU", t.attrs
     assert epivae.read_tissue(os.path.join(tmp, "state.h5.epivae.h5")).attrs["source_time"] == 5.0
+    # netCDF written by another writer (scipy's, CDF-2 with 64-bit offsets), two records: the last
+    try:
+        from scipy.io import netcdf_file
+    except ImportError:
+        netcdf_file = None
+    if netcdf_file is not None:
+        nc2 = os.path.join(tmp, "state2.nc")
+        with netcdf_file(nc2, "w", version=2) as f:
+            f.createDimension("rec", None)
+            for d, n in (("v2", 2 * nv), ("v3", 3 * nv), ("four", 4), ("one", 1)):
+                f.createDimension(d, n)
+            for name, t, d, rows in (("pos", "d", "v2", [np.zeros_like(p), p]), ("Vneighs", "i", "v3", [vn, vn]),
+                                     ("VertexCellNeighbors", "i", "v3", [vcn, vcn]),
+                                     ("BoxMatrix", "d", "four", [[1.0, 0, 0, 1.0], [box[0], 0, 0, box[1]]]),
+                                     ("time", "d", "one", [[0.0], [7.0]])):
+                v = f.createVariable(name, t, ("rec", d))
+                for r, row in enumerate(rows):
+                    v[r] = row
+        out = os.path.join(tmp, "state2.epivae.h5")
+        epivae_import(nc2, "-o", out)
+        t = epivae.read_tissue(out)
+        assert np.allclose(t.positions, pos) and t.attrs["source_time"] == 7.0, t.attrs
+        assert all(same_cycle(a, b) for a, b in zip(t.cells, cells))
+    # a truncated netCDF file: one line naming it
+    with open(nc_path, "rb") as fh:
+        head = fh.read()
+    cut = os.path.join(tmp, "cut.nc")
+    with open(cut, "wb") as fh:
+        fh.write(head[:len(head) - 100])
+    expect_refused(tmp, cut, "netCDF")
     # record 0 is a unit box with every vertex at the origin: refused
     expect_refused(tmp, h5, "", "--record", "0")
     # a sheared box is refused with a clear message
