@@ -8,6 +8,7 @@ python_cases = {
   'python-install' : 'install',
   'python-tables' : 'tables',
   'python-plot' : 'plot',
+  'python-notebook' : 'notebook',
 }
 foreach name, case : python_cases
   test(name, find_program('/usr/bin/python3'),

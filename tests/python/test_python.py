@@ -498,6 +498,42 @@ def case_plot(tmp):
     plt.close(fig)
 
 
+def case_notebook(tmp):
+    """docs/tutorial.ipynb is committed with its outputs (pictures included) and runs without an
+    error from a copy with the outputs cleared (nbclient, Debian python3-nbclient)."""
+    try:
+        import nbclient
+        import nbformat
+    except ImportError:
+        skip("no nbclient/nbformat (python3-nbclient)")
+    path = os.path.join(SRC, "docs", "tutorial.ipynb")
+    committed = nbformat.read(path, as_version=4)
+
+    def outputs(nb):
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        images = sum("image/png" in o.get("data", {}) for c in code for o in c.outputs)
+        text = "\n".join(o.get("text", "") + o.get("data", {}).get("text/plain", "") for c in code for o in c.outputs)
+        errors = [o for c in code for o in c.outputs if o.output_type == "error"]
+        return code, images, text, errors
+
+    code, images, text, errors = outputs(committed)
+    assert all(c.execution_count for c in code) and images >= 2 and not errors, \
+        "docs/tutorial.ipynb is not committed executed with its pictures"
+    nb = nbformat.read(path, as_version=4)
+    for c in nb.cells:
+        if c.cell_type == "code":
+            c.outputs, c.execution_count = [], None
+    env_cwd = os.path.join(SRC, "docs")
+    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+    nbclient.NotebookClient(nb, timeout=180, kernel_name="python3", record_timing=False,
+                            resources={"metadata": {"path": env_cwd}}).execute()
+    code, images, text, errors = outputs(nb)
+    assert not errors and images >= 2, (errors, images)
+    assert "Tissue(144 cells" in text and "Sweep(41 states, p0 3.6" in text, text[:500]
+    assert "same positions: True | same cells: True" in text, text
+    nbformat.write(nb, os.path.join(tmp, "executed.ipynb"))
+
+
 def case_install(tmp):
     """pip install --no-build-isolation into a venv with the system packages, offline."""
     venv = os.path.join(tmp, "venv")
