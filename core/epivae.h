@@ -19,6 +19,19 @@
 
 #include "ev_version.h" /* EV_VERSION, from meson.build */
 
+/* C++: the system headers the modules include come first, outside the extern "C" block (they have
+ * their own linkage), then every module's declarations with C linkage. */
+#ifdef __cplusplus
+#include <gsl/gsl_histogram.h>
+#include <gsl/gsl_rng.h>
+#include <hdf5.h>
+#include <signal.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+extern "C" {
+#endif
+
 #include "ev_error.h"
 #include "ev_cpu.h"
 #include "ev_tissue.h"
@@ -28,5 +41,9 @@
 #include "ev_cli.h"
 #include "ev_theory.h"
 #include "ev_modules.h"
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

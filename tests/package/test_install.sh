@@ -102,6 +102,17 @@ WANT=$(/usr/bin/python3 -c 'import sys, h5py; print(len(h5py.File(sys.argv[1], "
 [ "$GOT" = "$VER $WANT" ] || fail "count_cells printed '$GOT', want '$VER $WANT'"
 "$W/count_cells" "$SRC/README.md" >/dev/null 2>&1 && fail "count_cells accepted a file that is not HDF5"
 
+# the same program as C++ (epivae.h declares the library with C linkage for C++), where c++ exists
+if command -v c++ >/dev/null 2>&1; then
+  CXX=c++
+  case ${EPIVAE_SANITIZE:-none} in none|'') ;; *) CXX="$CXX -fsanitize=$EPIVAE_SANITIZE" ;; esac
+  # shellcheck disable=SC2086
+  $CXX -x c++ -std=c++17 -Wall -Wextra -Werror -o "$W/count_cells_cxx" "$SRC/tests/package/count_cells.c" $CFLAGS $LIBS \
+    2>"$W/cxx.log" || { cat "$W/cxx.log"; fail "count_cells.c does not build as C++ against the installed headers"; }
+  GOT_CXX=$("$W/count_cells_cxx" "$DATA") || fail "count_cells (C++) $DATA"
+  [ "$GOT_CXX" = "$GOT" ] || fail "count_cells (C++) printed '$GOT_CXX', want '$GOT'"
+fi
+
 # the tools
 for t in epivae-generate epivae-relax3d epivae-analyze epivae-xdmf epivae-import; do
   [ -x "$BIN/$t" ] || fail "$t not installed executable in $BIN"
