@@ -114,16 +114,53 @@ void ev_progress_init(ev_progress *p, int force, int quiet)
     p->enabled = !quiet && (force || isatty(STDERR_FILENO));
     p->start = ev_wall_time();
     p->last = -1.0;
+    p->beyond = 0;
+    p->at_total = 0;
+}
+
+/* a count: an integer as an integer (1873000, not 1.873e+06), anything else in 6 digits */
+static void progress_count(char *b, size_t n, double x)
+{
+    if (x == floor(x) && fabs(x) < 1e15) snprintf(b, n, "%.0f", x);
+    else snprintf(b, n, "%.6g", x);
+}
+
+static void progress_duration(char *b, size_t n, double s)
+{
+    if (s < 59.5) snprintf(b, n, "%.0fs", s);
+    else if (s < 3600) snprintf(b, n, "%dm%02ds", (int)(s / 60), (int)fmod(s, 60));
+    else snprintf(b, n, "%dh%02dm", (int)(s / 3600), (int)fmod(s / 60, 60));
 }
 
 void ev_progress_update(ev_progress *p, const char *label, double done, double total, const char *extra)
 {
     if (!p->enabled) return;
     double now = ev_wall_time();
+    if (done >= total) {
+        if (p->at_total) p->beyond++;
+        p->at_total = 1;
+    } else { /* a new round (the generator's next attempt at a target d) */
+        p->at_total = 0;
+        p->beyond = 0;
+    }
     if (p->last >= 0 && now - p->last < 0.2 && done < total) return;
     p->last = now;
-    double pct = total > 0 ? 100.0 * done / total : 0.0;
-    fprintf(stderr, "\r%s %.6g/%.6g (%5.1f%%) %.1fs %s   ", label, done, total, pct, now - p->start, extra ? extra : "");
+    double pct = total > 0 ? 100.0 * done / total : 0.0, elapsed = now - p->start;
+    char d[32], t[32], rate[48] = "", eta[48] = "", more[40] = "";
+    progress_count(d, sizeof d, done);
+    progress_count(t, sizeof t, total);
+    if (done > 0 && elapsed > 0) {
+        double r = (done + (double)p->beyond) / elapsed;
+        snprintf(rate, sizeof rate, r >= 100 ? ", %.0f/s" : ", %.3g/s", r);
+        if (done < total) {
+            char e[24];
+            progress_duration(e, sizeof e, (total - done) * elapsed / done);
+            snprintf(eta, sizeof eta, ", ETA %s", e);
+        }
+    }
+    if (p->beyond) snprintf(more, sizeof more, " +%ld more", p->beyond);
+    fprintf(stderr, "\r%s %s/%s (%5.1f%%)%s %.1fs%s%s %s   ", label, d, t, pct, more, elapsed, rate, eta,
+            extra ? extra : "");
     fflush(stderr);
 }
 

@@ -41,10 +41,13 @@ typedef struct ev_progress {
     int enabled;
     double last;   /* wall time of the last print [s] */
     double start;  /* wall time at init [s] */
+    long beyond;   /* updates at done = total after the first (a sweep's bisection, refinements) */
+    int at_total;  /* an update at done = total was seen */
 } ev_progress;
 
 void ev_progress_init(ev_progress *p, int force, int quiet);
-/* Print "\r<label> <done>/<total> (<pct>%) <extra>" when due. */
+/* Print "\r<label> <done>/<total> (<pct>%) <elapsed>, <rate>/s, ETA <time> <extra>" when due;
+ * integral counts as integers; further updates at done = total are counted ("+N more"). */
 void ev_progress_update(ev_progress *p, const char *label, double done, double total, const char *extra);
 /* Finish the progress line (newline) if anything was printed. */
 void ev_progress_end(ev_progress *p);

@@ -8,6 +8,7 @@ tools as tools/ runs them from the checkout. Prints the table with yes/no per
 cell; exits 1 on any "no". Usage: test_cli_table.py BUILD_DIR"""
 import os
 import pty
+import re
 import subprocess
 import sys
 import tempfile
@@ -92,8 +93,9 @@ tools = {
         dashdash=lambda: made([GEN] + hexargs + ["-o", "o.h5", "--"], "o.h5")
         and run([GEN] + hexargs + ["-o", "o.h5", "--", "--nx"]).returncode == 2,
         tty=[GEN] + hexargs,
+        # integers as integers (not 1.873e+06), a rate, an ETA before the end
         progress=([GEN, "--nx", "4", "--ny", "4", "--melt-time", "2", "--relax-time", "1", "--progress", "-o", "o.h5"],
-                  b"step"),
+                  re.compile(rb"step \d+/3000 \( *\d+\.\d%\) \d+\.\ds, [0-9.e+]+/s, ETA \d+s")),
     ),
     "relax3d": dict(
         help=[REL, "-h"],
@@ -105,8 +107,9 @@ tools = {
         output=([REL, "hex.h5"] + sweep + ["--output", "o.h5"], "o.h5"),
         dashdash=lambda: made([REL] + sweep + ["-o", "o.h5", "--", "-hex.h5"], "o.h5"),
         tty=[REL, "hex.h5"] + sweep,
-        progress=([REL, "hex.h5", "--model", "projected", "--p0-sweep", "3.7:3.8:2", "--progress", "-o", "o.h5"],
-                  b"relax3d"),
+        # states past the sweep's count (refinements) counted
+        progress=([REL, "hex.h5", "--model", "projected", "--p0-sweep", "3.6:3.9:4", "--perturb", "1e-3", "--refine",
+                   "1e-2", "--progress", "-o", "o.h5"], re.compile(rb"relax3d 4/4 \(100\.0%\) \+\d+ more .*/s")),
     ),
     "analyze": dict(
         help=[ANA, "-h"],
@@ -179,7 +182,8 @@ def check(kind, spec):
     if kind == "progress":
         cmd, want = spec
         r = run(cmd)
-        return r.returncode == 0 and want in r.stderr
+        found = want.search(r.stderr) if hasattr(want, "search") else want in r.stderr
+        return r.returncode == 0 and bool(found)
     raise ValueError(kind)
 
 
