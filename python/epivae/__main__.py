@@ -13,10 +13,11 @@ COMMANDS = {"import": importer, "xdmf": xdmf}
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
-    if not argv or argv[0] in ("-h", "--help"):
-        sys.stdout.write(__doc__.split("\n", 2)[2] if argv else "")
-        if not argv:
-            cli.usage_error("epivae", "a command: import or xdmf")
+    if not argv:
+        cli.usage_error("epivae", "a command: import or xdmf")
+    if argv[0] in ("-h", "--help"):
+        sys.stdout.write("Usage: python -m epivae import|xdmf ARGS... (their --help) | --version\n\n"
+                         + __doc__.split("\n", 2)[2])
         return 0
     if argv[0] == "--version":
         print("epivae %s" % __version__)
