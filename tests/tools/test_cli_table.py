@@ -68,6 +68,21 @@ def tty_refused(cmd):
     return r.returncode == 2 and len(err) == 1 and b"terminal" in err[0] and not shown
 
 
+def stdin_tty_refused(cmd):
+    """cmd reading '-' with stdin a terminal: exit 2, one 'prog:' line naming the terminal."""
+    master, slave = pty.openpty()
+    try:
+        r = subprocess.run(cmd, cwd=T, stdin=slave, capture_output=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        return False
+    finally:
+        os.close(slave)
+        os.close(master)
+    prog = os.path.basename(cmd[0]).encode()
+    err = [l for l in r.stderr.splitlines() if l.startswith(prog + b": ")]
+    return r.returncode == 2 and len(err) == 1 and b"terminal" in err[0]
+
+
 # inputs: a 4 x 4 hexagonal tissue, one under a name that looks like an option, and a sweep of it
 hexargs = ["--preset", "hex", "--nx", "4", "--ny", "4", "--quiet"]
 assert run([GEN] + hexargs + ["-o", "hex.h5"]).returncode == 0, "cannot make the input tissue"
@@ -83,6 +98,7 @@ os.link(os.path.join(T, "t.txt"), os.path.join(T, "-t.txt"))
 tools = {
     "generate": dict(
         help=[GEN, "-h"],
+        stdin=None,
         version=[GEN, "--version"],
         bad=None,  # reads no input file
         eq=([GEN, "--preset=hex", "--nx=4", "--ny=4", "--quiet", "--output=o.h5"], "o.h5"),
@@ -99,6 +115,7 @@ tools = {
     ),
     "relax3d": dict(
         help=[REL, "-h"],
+        stdin=None,  # the C tools read a terminal as any input (only -o - to one is refused)
         version=[REL, "--version"],
         bad=([REL, BAD] + sweep + ["-o", "o.h5"], "o.h5"),
         eq=([REL, "hex.h5", "--model=projected", "--p0-sweep=3.7:3.8:2", "--quiet", "--output=o.h5"], "o.h5"),
@@ -113,6 +130,7 @@ tools = {
     ),
     "analyze": dict(
         help=[ANA, "-h"],
+        stdin=None,
         version=[ANA, "--version"],
         bad=([ANA, BAD, "-o", "o.h5"], "o.h5"),
         eq=([ANA, "s.h5", "--bins=20", "--threshold=1e-6", "--output=o.h5"], "o.h5"),
@@ -125,6 +143,7 @@ tools = {
     ),
     "import": dict(
         help=[IMP, "-h"],
+        stdin=[IMP, "-", "-o", "o.h5"],
         version=[IMP, "--version"],
         eq=([IMP, "t.txt", "--from=text", "--output=o.h5"], "o.h5"),
         prefix=([IMP, "t.txt", "--fr", "text", "--out", "o.h5"], "o.h5"),
@@ -137,6 +156,7 @@ tools = {
     ),
     "xdmf": dict(
         help=[XDMF, "-h"],
+        stdin=[XDMF, "-", "-o", "o.xdmf"],
         version=[XDMF, "--version"],
         eq=([XDMF, "hex.h5", "--every=1", "--output=o.xdmf"], "o.xdmf"),
         prefix=([XDMF, "hex.h5", "--ev", "1", "--outp", "o.xdmf"], "o.xdmf"),
@@ -150,7 +170,7 @@ tools = {
 }
 
 columns = [("-h", "help"), ("--version", "version"), ("--opt=value", "eq"), ("prefix", "prefix"), ("-oFILE", "ofile"),
-           ("--output FILE", "output"), ("--", "dashdash"), ("-o - tty", "tty"), ("--progress", "progress"),
+           ("--output FILE", "output"), ("--", "dashdash"), ("-o - tty", "tty"), ("- stdin tty", "stdin"), ("--progress", "progress"),
            ("bad input", "bad")]
 
 
@@ -160,8 +180,6 @@ def check(kind, spec):
         words = r.stdout.decode().split()
         return r.returncode == 0 and words[:1] == [os.path.basename(spec[0])] and len(words) >= 2
     if kind == "bad":  # one line "prog: FILE: problem", exit 1, no output left
-        if spec is None:
-            return True
         cmd, out = spec
         p = os.path.join(T, out)
         if os.path.exists(p):
@@ -170,6 +188,8 @@ def check(kind, spec):
         lines = r.stderr.decode().splitlines()
         return (r.returncode == 1 and len(lines) == 1 and BAD in lines[0]
                 and lines[0].startswith(os.path.basename(cmd[0]) + ": ") and not os.path.exists(p))
+    if kind == "stdin":
+        return stdin_tty_refused(spec)
     if kind == "help":
         r = run(spec)
         return r.returncode == 0 and b"Usage" in r.stdout and r.stderr == b""
@@ -194,6 +214,9 @@ failed = 0
 for title, kind in columns:
     cells = []
     for name, spec in tools.items():
+        if spec[kind] is None:  # not a habit of this tool
+            cells.append("n/a")
+            continue
         good = check(kind, spec[kind])
         failed += not good
         cells.append("yes" if good else "no")
