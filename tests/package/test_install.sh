@@ -60,6 +60,36 @@ for h in "$I"/*.h; do
     || { cat "$W/cc.log"; fail "$(basename "$h") does not compile alone"; }
 done
 
+# the installed tools run from the installed tree as they are, with no LD_LIBRARY_PATH: their
+# RUNPATH is relative to their own place ($ORIGIN), and the destdir tree is a prefix outside the
+# system paths
+for t in epivae-generate epivae-relax3d epivae-analyze; do
+  readelf -d "$BIN/$t" | grep -q 'RUNPATH.*\[\$ORIGIN/' || fail "installed $t has no \$ORIGIN-relative RUNPATH"
+  got=$(env -u LD_LIBRARY_PATH ldd "$BIN/$t" | sed -n "s/.*libepivae.so.$MAJOR => \([^ ]*\) .*/\1/p")
+  [ -n "$got" ] && [ "$(realpath "$got")" = "$(realpath "$L/libepivae.so.$VER")" ] \
+    || fail "installed $t, run without LD_LIBRARY_PATH, loads '$got', not the installed libepivae"
+  v=$(env -u LD_LIBRARY_PATH "$BIN/$t" --version) || fail "installed $t --version does not run without LD_LIBRARY_PATH"
+  case $v in "$t $VER"|"$t $VER ("*")") ;; *) fail "installed $t --version printed '$v'" ;; esac
+done
+
+# the installed Python tools run the package meson installed beside them (no pip, no PYTHONPATH),
+# and epivae-import validates with the epivae-analyze of the same bin/
+PYPKG=$(find "$D" -path '*-packages/epivae/importer.py' | head -1)
+[ -n "$PYPKG" ] || fail "the Python package epivae is not installed under the prefix"
+for f in "$SRC"/python/epivae/*.py; do
+  [ -f "$(dirname "$PYPKG")/$(basename "$f")" ] || fail "python/epivae/$(basename "$f") is not installed (tools/meson.build)"
+done
+for t in epivae-import epivae-xdmf; do
+  v=$(cd "$W" && env -u LD_LIBRARY_PATH -u PYTHONPATH "$BIN/$t" --version) || fail "installed $t --version fails"
+  [ "$v" = "$t $VER" ] || fail "installed $t --version printed '$v'"
+done
+/usr/bin/python3 -c 'import sys; sys.path.insert(0, sys.argv[1]); import epivae
+t = epivae.read_tissue(sys.argv[2]); epivae.write_text(sys.argv[3], t.box, t.positions, t.cells)' \
+  "$SRC/python" "$SRC/data/tissue_hex.h5" "$W/t.txt"
+(cd "$W" && env -u LD_LIBRARY_PATH -u PYTHONPATH -u EPIVAE_BUILD PATH=/usr/bin:/bin "$BIN/epivae-import" t.txt -o t.h5 --progress) \
+  2>"$W/import.log" || { cat "$W/import.log"; fail "installed epivae-import t.txt"; }
+grep -q "validated by $BIN/epivae-analyze" "$W/import.log" || { cat "$W/import.log"; fail "installed epivae-import did not validate with $BIN/epivae-analyze"; }
+
 # a user's program: build, link against the installed library, run
 # shellcheck disable=SC2086
 $CC -std=c11 -Wall -Wextra -Werror -o "$W/count_cells" "$SRC/tests/package/count_cells.c" $CFLAGS $LIBS \
@@ -71,6 +101,17 @@ GOT=$("$W/count_cells" "$DATA") || fail "count_cells $DATA"
 WANT=$(/usr/bin/python3 -c 'import sys, h5py; print(len(h5py.File(sys.argv[1], "r")["cells/offset"]) - 1)' "$DATA")
 [ "$GOT" = "$VER $WANT" ] || fail "count_cells printed '$GOT', want '$VER $WANT'"
 "$W/count_cells" "$SRC/README.md" >/dev/null 2>&1 && fail "count_cells accepted a file that is not HDF5"
+
+# the same program as C++ (epivae.h declares the library with C linkage for C++), where c++ exists
+if command -v c++ >/dev/null 2>&1; then
+  CXX=c++
+  case ${EPIVAE_SANITIZE:-none} in none|'') ;; *) CXX="$CXX -fsanitize=$EPIVAE_SANITIZE" ;; esac
+  # shellcheck disable=SC2086
+  $CXX -x c++ -std=c++17 -Wall -Wextra -Werror -o "$W/count_cells_cxx" "$SRC/tests/package/count_cells.c" $CFLAGS $LIBS \
+    2>"$W/cxx.log" || { cat "$W/cxx.log"; fail "count_cells.c does not build as C++ against the installed headers"; }
+  GOT_CXX=$("$W/count_cells_cxx" "$DATA") || fail "count_cells (C++) $DATA"
+  [ "$GOT_CXX" = "$GOT" ] || fail "count_cells (C++) printed '$GOT_CXX', want '$GOT'"
+fi
 
 # the tools
 for t in epivae-generate epivae-relax3d epivae-analyze epivae-xdmf epivae-import; do
@@ -89,24 +130,29 @@ if [ "$HELP2MAN" = yes ]; then
   for t in epivae-generate epivae-relax3d epivae-analyze epivae-xdmf epivae-import; do
     [ -f "$MAN/$t.1" ] || fail "no man page $MAN/$t.1"
     grep -q "^\.TH $(echo "$t" | tr '[:lower:]' '[:upper:]') \"1\" .* \"$t $VER\"" "$MAN/$t.1" || fail "$t.1 has no .TH line for $t $VER"
+    grep -q "^\.SH SYNOPSIS$" "$MAN/$t.1" && grep -q "^\.SH OPTIONS$" "$MAN/$t.1" || fail "$t.1 lacks SYNOPSIS or OPTIONS"
   done
   grep -q -- 'p0\\-sweep' "$MAN/epivae-relax3d.1" || fail "epivae-relax3d.1 does not describe --p0-sweep"
 fi
 
 # bash completions: every long option of each tool's --help, and they complete
-for t in epivae-generate epivae-relax3d epivae-analyze; do
+for t in epivae-generate epivae-relax3d epivae-analyze epivae-import epivae-xdmf; do
   c=$COMP/$t
   [ -f "$c" ] || fail "no completion $c"
   bash -n "$c" || fail "$c is not valid bash"
   words=$(sed -n 's/.*compgen -W "\(--[^"]*\)".*/\1/p' "$c")
   [ -n "$words" ] || fail "$c lists no options"
-  for o in $("$BIN/$t" --help | grep -o -- '--[A-Za-z0-9][A-Za-z0-9-]*' | sort -u); do
+  # the options of the option list (lines that start with one), not the prose's "--opt=value"
+  for o in $("$BIN/$t" --help | grep -E '^[[:space:]]+-' | grep -o -- '--[A-Za-z0-9][A-Za-z0-9-]*' | sort -u); do
     case " $words " in *" $o "*) ;; *) fail "$t --help names $o, its completion does not" ;; esac
   done
+  case " $words " in *" --opt "*) fail "$c offers --opt, a word of the help's prose" ;; esac
   fn=_$(echo "$t" | tr - _)
   got=$(bash -c '. "$1"; COMP_WORDS=("$2" --ver); COMP_CWORD=1; '"$fn"'; echo "${COMPREPLY[*]}"' sh "$c" "$t")
   [ "$got" = "--version" ] || fail "$t --ver<TAB> completes to '$got'"
 done
+got=$(bash -c '. "$1"; COMP_WORDS=(epivae-import x.h5 --from ""); COMP_CWORD=3; _epivae_import; echo "${COMPREPLY[*]}"' sh "$COMP/epivae-import")
+[ "$got" = "tyssue cellgpu text" ] || fail "epivae-import --from <TAB> completes to '$got'"
 got=$(bash -c '. "$1"; COMP_WORDS=(epivae-relax3d x.h5 --model ""); COMP_CWORD=3; _epivae_relax3d; echo "${COMPREPLY[*]}"' sh "$COMP/epivae-relax3d")
 [ "$got" = "vae projected" ] || fail "epivae-relax3d --model <TAB> completes to '$got'"
 got=$(bash -c '. "$1"; COMP_WORDS=(epivae-generate --preset d0.2); COMP_CWORD=2; _epivae_generate; echo "${COMPREPLY[*]}"' sh "$COMP/epivae-generate")

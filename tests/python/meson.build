@@ -6,6 +6,9 @@ python_cases = {
   'python-read' : 'read',
   'python-import-text' : 'text',
   'python-install' : 'install',
+  'python-tables' : 'tables',
+  'python-plot' : 'plot',
+  'python-notebook' : 'notebook',
 }
 foreach name, case : python_cases
   test(name, find_program('/usr/bin/python3'),

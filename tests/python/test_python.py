@@ -3,6 +3,7 @@
 usage: test_python.py CASE   (roundtrip | tyssue | cellgpu | read | text | install)
 Environment: EPIVAE_BUILD (build folder), EPIVAE_SOURCE (source tree). Exit 77 = skipped.
 """
+import json
 import os
 import shutil
 import struct
@@ -278,6 +279,36 @@ def case_cellgpu(tmp):
         assert all(same_cycle(a, b) for a, b in zip(t.cells, cells)), "cells differ"
         assert t.attrs["source"] == "cellGPU", t.attrs
     assert epivae.read_tissue(os.path.join(tmp, "state.h5.epivae.h5")).attrs["source_time"] == 5.0
+    # netCDF written by another writer (scipy's, CDF-2 with 64-bit offsets), two records: the last
+    try:
+        from scipy.io import netcdf_file
+    except ImportError:
+        netcdf_file = None
+    if netcdf_file is not None:
+        nc2 = os.path.join(tmp, "state2.nc")
+        with netcdf_file(nc2, "w", version=2) as f:
+            f.createDimension("rec", None)
+            for d, n in (("v2", 2 * nv), ("v3", 3 * nv), ("four", 4), ("one", 1)):
+                f.createDimension(d, n)
+            for name, t, d, rows in (("pos", "d", "v2", [np.zeros_like(p), p]), ("Vneighs", "i", "v3", [vn, vn]),
+                                     ("VertexCellNeighbors", "i", "v3", [vcn, vcn]),
+                                     ("BoxMatrix", "d", "four", [[1.0, 0, 0, 1.0], [box[0], 0, 0, box[1]]]),
+                                     ("time", "d", "one", [[0.0], [7.0]])):
+                v = f.createVariable(name, t, ("rec", d))
+                for r, row in enumerate(rows):
+                    v[r] = row
+        out = os.path.join(tmp, "state2.epivae.h5")
+        epivae_import(nc2, "-o", out)
+        t = epivae.read_tissue(out)
+        assert np.allclose(t.positions, pos) and t.attrs["source_time"] == 7.0, t.attrs
+        assert all(same_cycle(a, b) for a, b in zip(t.cells, cells))
+    # a truncated netCDF file: one line naming it
+    with open(nc_path, "rb") as fh:
+        head = fh.read()
+    cut = os.path.join(tmp, "cut.nc")
+    with open(cut, "wb") as fh:
+        fh.write(head[:len(head) - 100])
+    expect_refused(tmp, cut, "netCDF")
     # record 0 is a unit box with every vertex at the origin: refused
     expect_refused(tmp, h5, "", "--record", "0")
     # a sheared box is refused with a clear message
@@ -337,7 +368,170 @@ def case_text(tmp):
     r = epivae_import(txt, ok=False)
     assert r.returncode == 2 and r.stderr.startswith("epivae-import: "), r.stderr
     r = run(sys.executable, IMPORT, "--help")
-    assert "usage: epivae-import" in r.stdout
+    assert r.stdout.startswith("Usage: epivae-import") and "--output" in r.stdout, r.stdout
+
+
+def case_tables(tmp):
+    """vert_df/edge_df/face_df against epivae-analyze; to_tyssue round trip; a sweep's frame,
+    states, length and iteration; analysis tables as DataFrames; short reprs."""
+    try:
+        import pandas as pd
+    except ImportError:
+        skip("no pandas (python3-pandas)")
+    data = os.path.join(SRC, "data", "tissue_d0.437.h5")
+    t = epivae.read_tissue(data)
+    r = run(ANALYZE, data, "--json")
+    a = json.loads(r.stdout)["files"][0]
+    f, e, v = t.face_df, t.edge_df, t.vert_df
+    assert list(v.columns) == ["x", "y"] and len(v) == a["nv"]
+    assert {"srce", "trgt", "face", "length"} <= set(e.columns), list(e.columns)
+    assert list(f.columns) == ["x", "y", "area", "perimeter", "num_sides"], list(f.columns)
+    assert len(f) == a["nc"] == 1024
+    # the analyzer's means and sd of the cells' areas and perimeters, and its P(n)
+    assert abs(f.area.mean() - a["area_mean"]) < 1e-9 and abs(f.area.std(ddof=0) - a["area_sd"]) < 1e-6 * a["area_sd"] + 1e-12, \
+        (f.area.mean(), f.area.std(ddof=0), a["area_mean"], a["area_sd"])
+    assert abs(f.perimeter.mean() - a["perimeter_mean"]) < 1e-9, (f.perimeter.mean(), a["perimeter_mean"])
+    pn = f.num_sides.value_counts(normalize=True)
+    assert all(abs(pn[int(n)] - p) < 1e-6 for n, p in a["P_n"].items()), (pn, a["P_n"])
+    assert abs(f.area.sum() - np.prod(t.box)) < 1e-9 * np.prod(t.box)
+    assert ((f.x >= 0) & (f.x < t.box[0]) & (f.y >= 0) & (f.y < t.box[1])).all()
+    # every half-edge has its opposite, of the same length; half the lengths make the perimeters
+    pairs = dict(zip(zip(e.srce, e.trgt), e.length))
+    assert all(abs(pairs[(b, a_)] - ln) < 1e-12 for (a_, b), ln in pairs.items())
+    assert abs(e.groupby("face").length.sum() - f.perimeter).max() < 1e-12
+    # to_tyssue: the tables of a tyssue Sheet, stored as tyssue's save_datasets does, read back
+    ds = t.to_tyssue()
+    store = os.path.join(tmp, "sheet.hf5")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # PyTables pickles the settings' dict
+        with pd.HDFStore(store, "w") as st:
+            for k in ("vert", "edge", "face", "settings"):
+                st.put(k, ds[k])
+    back = epivae.from_tyssue(store)
+    assert np.array_equal(back["box"], t.box) and np.array_equal(back["positions"], t.positions)
+    assert cells_equal(back["cells"], t.cells)
+    # without the settings, the box from the boundary-crossing edges' dx, dy
+    with pd.HDFStore(os.path.join(tmp, "nosettings.hf5"), "w") as st:
+        for k in ("vert", "edge", "face"):
+            st.put(k, ds[k])
+    back = epivae.from_tyssue(os.path.join(tmp, "nosettings.hf5"))
+    assert np.allclose(back["box"], t.box, rtol=1e-12) and cells_equal(back["cells"], t.cells)
+    # reprs
+    assert repr(t) == "Tissue(1024 cells, box 34.39 × 29.78, d = 0.438)", repr(t)
+    assert "<table>" in t._repr_html_() and "1024" in t._repr_html_()
+    # a sweep: len, iteration, the tissue at state k, the frame
+    hexfile = os.path.join(SRC, "data", "tissue_hex.h5")
+    small = os.path.join(tmp, "small.h5")
+    run(os.path.join(BUILD, "generator", "epivae-generate"), "--nx", "4", "--ny", "4", "--melt-time", "2",
+        "--relax-time", "1", "--quiet", "-o", small)
+    sw = os.path.join(tmp, "sweep.h5")
+    run(RELAX, small, "--model", "projected", "--p0-sweep", "3.7:3.9:5", "--quiet", "-o", sw)
+    s = epivae.read_sweep(sw)
+    assert len(s) == 5 and len(list(s)) == 5
+    k = 3
+    tk = s.tissue(k)
+    assert np.array_equal(tk.positions, s["position"][k]) and np.array_equal(tk.box, s["box"][k])
+    assert tk.attrs["p0"] == s["control"][k] and tk.attrs["status"] in s.status_codes.values()
+    assert np.allclose(tk.face_df.sort_index().perimeter / np.sqrt(tk.face_df.area), s["cell_p"][k], atol=1e-9), \
+        "the perimeters / sqrt(areas) of state k are not the sweep's cell_p"
+    assert np.array_equal(s.tissue(-1).positions, s["position"][4])
+    try:
+        s.tissue(5)
+        raise AssertionError("tissue(5) of 5 states")
+    except IndexError:
+        pass
+    fr = s.to_frame()
+    assert len(fr) == 5 and np.array_equal(fr["mean_p"].to_numpy(), s["mean_p"]) and "status_name" in fr
+    assert set(fr.status_name) <= set(s.status_codes.values())
+    assert len(repr(s)) < 200 and repr(s).startswith("Sweep(5 states, p0 3.7 … 3.9, projected model, 16 cells"), repr(s)
+    assert "<table>" in s._repr_html_()
+    # analysis tables as DataFrames
+    an = os.path.join(tmp, "a.h5")
+    run(ANALYZE, sw, "-o", an)
+    af = epivae.read_analysis(an, frames=True)
+    steps = af["files"][0]["tables"]["steps"]
+    assert isinstance(steps, pd.DataFrame) and len(steps) == 5 and np.array_equal(np.sort(steps.p0), np.sort(s["p0"]))
+    assert isinstance(af["table"]["files"], pd.DataFrame)
+    assert isinstance(epivae.read_analysis(an)["files"][0]["tables"]["steps"], dict)
+
+
+def case_plot(tmp):
+    """epivae.plot: a tissue's polygons and colours, a sweep's converged line and its marked
+    critical and capped states."""
+    try:
+        import matplotlib
+        import pandas  # noqa: F401
+    except ImportError:
+        skip("no matplotlib or pandas")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import epivae.plot as P
+    t = epivae.read_tissue(os.path.join(SRC, "data", "tissue_d0.437.h5"))
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3)
+    pc = P.tissue(ax1, t, color="num_sides")
+    sides = np.array([len(c) for c in t.cells])
+    polys = pc.get_paths()
+    assert len(polys) >= len(t.cells), (len(polys), len(t.cells))
+    # the cells' own copies and their images, every one coloured by its sidedness
+    fc = pc.get_facecolors()
+    assert {tuple(np.round(c, 6)) for c in fc} == {tuple(np.round(matplotlib.colors.to_rgba(P.side_color(n)), 6))
+                                                    for n in set(sides.tolist())}
+    n4 = int((sides == 4).sum())
+    outlined = [c for c in ax1.collections[1:]]
+    assert (len(outlined) == 1 and len(outlined[0].get_paths()) >= n4) if n4 else not outlined
+    assert ax1.get_xlim() == (0, t.box[0]) and ax1.get_ylim() == (0, t.box[1])
+    pc = P.tissue(ax2, t, color="area", colorbar=True)
+    vals = pc.get_array()
+    assert abs(vals.min() - t.face_df.area.min()) < 1e-12 and abs(vals.max() - t.face_df.area.max()) < 1e-12
+    # a sweep table with a critical and a capped state, shuffled: drawn in order of p0
+    tab = {"control": np.array([3.8, 3.6, 3.7, 3.9, 3.75]), "mean_p": np.array([3.85, 3.8, 3.81, 3.9, 3.82]),
+           "status": np.array([0, 0, 2, 0, 3])}
+    line = P.sweep(ax3, tab, y="mean_p", color="k", label="s")
+    assert list(line.get_xdata()) == [3.6, 3.8, 3.9] and list(line.get_ydata()) == [3.8, 3.85, 3.9]
+    marked = {l.get_marker(): list(l.get_xdata()) for l in ax3.lines[1:]}
+    assert marked == {"+": [3.7], "x": [3.75]}, marked
+    assert sorted(l.get_label() for l in ax3.lines) == ["capped", "critical", "s"]
+    ax3.clear()
+    P.sweep(ax3, tab, marks={"critical": "x", "capped": "x"}, mark_labels=False)
+    assert [list(l.get_xdata()) for l in ax3.lines[1:]] == [[3.7, 3.75]]
+    fig.savefig(os.path.join(tmp, "plot.png"))
+    plt.close(fig)
+
+
+def case_notebook(tmp):
+    """docs/tutorial.ipynb is committed with its outputs (pictures included) and runs without an
+    error from a copy with the outputs cleared (nbclient, Debian python3-nbclient)."""
+    try:
+        import nbclient
+        import nbformat
+    except ImportError:
+        skip("no nbclient/nbformat (python3-nbclient)")
+    path = os.path.join(SRC, "docs", "tutorial.ipynb")
+    committed = nbformat.read(path, as_version=4)
+
+    def outputs(nb):
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        images = sum("image/png" in o.get("data", {}) for c in code for o in c.outputs)
+        text = "\n".join(o.get("text", "") + o.get("data", {}).get("text/plain", "") for c in code for o in c.outputs)
+        errors = [o for c in code for o in c.outputs if o.output_type == "error"]
+        return code, images, text, errors
+
+    code, images, text, errors = outputs(committed)
+    assert all(c.execution_count for c in code) and images >= 2 and not errors, \
+        "docs/tutorial.ipynb is not committed executed with its pictures"
+    nb = nbformat.read(path, as_version=4)
+    for c in nb.cells:
+        if c.cell_type == "code":
+            c.outputs, c.execution_count = [], None
+    env_cwd = os.path.join(SRC, "docs")
+    os.environ.setdefault("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+    nbclient.NotebookClient(nb, timeout=180, kernel_name="python3", record_timing=False,
+                            resources={"metadata": {"path": env_cwd}}).execute()
+    code, images, text, errors = outputs(nb)
+    assert not errors and images >= 2, (errors, images)
+    assert "Tissue(144 cells" in text and "Sweep(41 states, p0 3.6" in text, text[:500]
+    assert "same positions: True | same cells: True" in text, text
+    nbformat.write(nb, os.path.join(tmp, "executed.ipynb"))
 
 
 def case_install(tmp):
@@ -357,6 +551,26 @@ def case_install(tmp):
     r = subprocess.run([os.path.join(venv, "bin", "python"), "-c", code, os.path.join(SRC, "data", "tissue_hex.h5")],
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp)
     assert r.returncode == 0 and r.stdout.startswith(venv), (r.stdout, r.stderr)
+    # the console scripts: epivae-import and epivae-xdmf on the venv's PATH, and python -m epivae;
+    # run outside the checkout, the validator from PATH (an installed prefix's bin/)
+    vbin = os.path.join(venv, "bin")
+    env = dict(os.environ, PATH=os.pathsep.join([vbin, os.path.join(BUILD, "analysis"), "/usr/bin", "/bin"]))
+    env.pop("EPIVAE_BUILD", None)
+    env.pop("PYTHONPATH", None)
+    for cmd in (["epivae-import"], ["epivae-xdmf"], ["python", "-m", "epivae"]):
+        r = subprocess.run(cmd + ["--version"], capture_output=True, text=True, env=env, cwd=tmp)
+        assert r.returncode == 0 and r.stdout.strip().endswith(epivae.__version__), (cmd, r.stdout, r.stderr)
+    box, pos, cells = hexagons(4, 4, jitter=0.03, seed=6)
+    epivae.write_text(os.path.join(tmp, "t.txt"), box, pos, cells)
+    # epivae-import -o - | epivae-analyze - : the file goes down the pipe, validated on the way
+    r = subprocess.run("epivae-import t.txt -o - --progress | epivae-analyze - --json", shell=True,
+                       capture_output=True, text=True, env=env, cwd=tmp)
+    assert r.returncode == 0 and json.loads(r.stdout)["files"][0]["nc"] == 16, (r.stdout, r.stderr)
+    assert "validated by " + os.path.join(BUILD, "analysis", "epivae-analyze") in r.stderr, r.stderr
+    assert not os.path.exists(os.path.join(tmp, "-")), "epivae-import -o - wrote a file named '-'"
+    r = subprocess.run(["python", "-m", "epivae", "xdmf", "--quiet", "-o", "t.xdmf", "-"], capture_output=True,
+                       text=True, env=env, cwd=tmp, input=None, stdin=open(os.path.join(tmp, "t.txt"), "rb"))
+    assert r.returncode == 1 and r.stderr.count("\n") == 1 and "standard input" in r.stderr, r.stderr
 
 
 def main():
