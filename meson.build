@@ -1,5 +1,5 @@
 project('epivae', 'c',
-  version : '0.5.0',
+  version : '0.6.0',
   license : 'MIT',
   meson_version : '>= 1.0',
   default_options : ['c_std=c11', 'warning_level=2', 'buildtype=debugoptimized',

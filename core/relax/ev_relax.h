@@ -151,6 +151,9 @@ int ev_relax_collapsed_sides(const ev_relax *r);
  * lowest eigenvalue (translations excluded; EV_RELAX_SOFT_ITERS steps of
  * inverse iteration, ev_newton_lowest_mode) is at most EV_RELAX_SOFT times
  * max|diag H| (u <= 0 included); a stiff state is relaxed on to max_steps.
+ * So is a state whose run a collapsed side stopped and whose contracted
+ * tissue (see "Collapsed sides") ended unconverged with a soft Hessian: a
+ * state of the transition with a side at zero length, not a cusp that fails.
  * In the projected model a candidate's compatibility is then decided
  * (ev_relax_decide, below): a candidate that reaches a compatible state
  * there is that converged state, the others carry decision 0.

@@ -466,6 +466,7 @@ int ev_relax_minimize(ev_relax *r, int *converged, double *max_force, long *iter
     pack(r);
     ev_minimize_fdf fdf = r->p.model == EV_MODEL_PROJECTED ? fdf_projected : fdf_vae;
     r->collapse_strikes = 0;
+    r->cusp_curv = NAN;
     int st = ev_minimize_init(r->min, fdf, r, r->x, &r->p.mopts);
     if (!st) st = ev_minimize_run(r->min, r->p.ftol, r->run_cap > 0 ? r->run_cap : r->p.max_steps, converged);
     unpack(r, ev_minimize_x(r->min));
@@ -750,7 +751,13 @@ static int relax_contracted(ev_relax *r, int *list, int *n_io, long *iterations,
             if (conv) {
                 *fmax_out = fmax;
                 ok = 1;
+                r->cusp_curv = NAN;
             } else {
+                /* the contracted run ended slow: its lowest curvature (a critical state with collapsed sides) */
+                double up, lo, sc;
+                if (!why && sub->probe && ev_relax_lowest_mode(sub, EV_RELAX_SOFT_ITERS, &up, &lo, &sc) == EV_OK)
+                    r->cusp_curv = up / sc;
+                ev_error_clear();
                 const int m = collapsed_list(r, list, 0); /* the contracted sides and the new ones */
                 grew = m > n;
                 n = m;

@@ -44,6 +44,9 @@ struct ev_relax {
     long run_cap;        /* > 0: the iteration cap of the next ev_relax_minimize instead of p.max_steps */
     volatile sig_atomic_t *stop; /* NULL, or a flag: nonzero stops a run at its next monitor check and
                           * ev_relax_minimize returns EV_EINTR (ev_relax_ckpt stop) */
+    double cusp_curv;    /* the last ev_relax_minimize stopped at a collapse that was not resolved because the
+                          * contracted run ended unconverged: that run's lowest curvature / max|diag H|
+                          * (ev_relax_lowest_mode; a soft one makes the state a critical candidate); else NAN */
     int gauss_newton;    /* projected newton: the Hessian callback gives the Gauss-Newton matrix
                           * (ev_hessian_eval_gauss_newton; ev_relax_decide) */
 };

@@ -64,6 +64,12 @@ static int relax_state(ev_relax *r, int *conv, double *fmax, long *it, int *stal
     *decision = -1;
     int st = minimize_capped(r, probe ? budget : 0, conv, fmax, it, stalled);
     if (st) return st;
+    if (probe && !*conv && *stalled == EV_MIN_MONITORED && r->cusp_curv <= EV_RELAX_SOFT) {
+        /* a side collapsed and its contracted tissue relaxes as slowly as a state at the transition */
+        *curv = r->cusp_curv;
+        *status = EV_STATUS_CRITICAL;
+        return EV_OK;
+    }
     if (probe && !*conv && !*stalled && *it >= budget) {
         double up, lo, sc;
         int s2 = ev_relax_lowest_mode(r, EV_RELAX_SOFT_ITERS, &up, &lo, &sc);

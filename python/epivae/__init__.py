@@ -9,7 +9,7 @@
     epivae.write_tissue("mine.h5", box, positions, cells)
     epivae.write_tissue("from_tyssue.h5", **epivae.from_tyssue("sheet.hf5"))
 """
-__version__ = "0.5.0"
+__version__ = "0.6.0"
 
 from .topology import FormatError, check_cells, orient_ccw  # noqa: E402
 from .files import Sweep, Tissue, read_analysis, read_sweep, read_tissue, write_tissue  # noqa: E402
