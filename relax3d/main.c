@@ -92,6 +92,7 @@ typedef struct report_ctx {
     long max_steps;
     int cusps;          /* collapsed sides are resolved (rp.cusps and a model that supports it) */
     long stop_after;    /* test hook EPIVAE_STOP_AFTER=N: SIGTERM to itself after the N-th finished state */
+    int n_candidates;   /* progress: critical candidates so far (a state is reported so when first relaxed) */
 } report_ctx;
 
 
@@ -121,9 +122,10 @@ static void report(void *vctx, const ev_sweep_row *row, int stalled, int done, i
                             "%.3g > ftol %.3g (converged = 0)\n",
                     prog, c->cname, row->control, c->max_steps, row->max_force, c->ftol);
     }
-    char extra[160];
-    snprintf(extra, sizeof extra, "%s=%.6g <p>=%.8f it=%ld%s", c->cname, row->control, row->mean_p, row->iterations,
-             row->refined ? " (refine)" : "");
+    c->n_candidates += row->status == EV_STATUS_CRITICAL;
+    char extra[200];
+    snprintf(extra, sizeof extra, "%s=%.6g <p>=%.8f it=%ld%s, critical candidates %d", c->cname, row->control,
+             row->mean_p, row->iterations, row->refined ? " (refine)" : "", c->n_candidates);
     ev_progress_update(&c->prog, "relax3d", done > total ? total : done, total, extra);
     if (c->stop_after > 0 && done == c->stop_after) raise(SIGTERM);
 }
