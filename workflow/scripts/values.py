@@ -137,6 +137,32 @@ for dg in sp.get("diagrams", []):
             w(f"| {dg['name']} | {dg['gamma']:g} | {p['S0']:g} | no floppy state | {fr(th_m)} | — | — | {fr(th_p)} | — | "
               f"— | — | {int(p['n_critical'])} | {int(p['n_capped'])} |")
 w("")
+# where each edge's bracket lies in p0 (Eq. 5) against the p0 sweep's q*: the xi sweep's path reaches other
+# compatible states than the p0 sweep's, so its edges may sit at another p0
+for dg_name in dict.fromkeys(dg["name"] for dg in sp.get("diagrams", [])):
+    q, ql = qstar_of.get(dg_name), qlow_of.get(dg_name)
+    if not C.finite(q):
+        continue
+    ql = ql if C.finite(ql) else q
+    gaps = {"−": [], "+": []}
+    for dg in (d for d in sp.get("diagrams", []) if d["name"] == dg_name):
+        for p in C.window_points(dg["sweeps"]):
+            if not p["n_windows"]:
+                continue
+            g4 = p["S0"] + dg["gamma"] / 4
+            for side, br in (("−", p["bracket_minus"]), ("+", p["bracket_plus"])):
+                if all(C.finite(x) for x in br):
+                    lo, hi = sorted(g4 * x ** (1 / 3) - 2 * x for x in br)
+                    gaps[side].append(lo - q if lo > q else (hi - ql if hi < ql else 0.0))
+    if gaps["−"] and gaps["+"]:
+        def say(g):
+            n0 = sum(1 for x in g if x == 0)
+            off = [x for x in g if x != 0]
+            return f"{n0} of {len(g)} meet it" + (f", the others lie {min(off):+.1e} … {max(off):+.1e} from it"
+                                                   if off else "")
+        w(f"- {dg_name}: the edges' brackets in p0 (Eq. 5) against the q* bracket [{ql:.5f}, {q:.5f}]: "
+          f"ξ− {say(gaps['−'])}; ξ+ {say(gaps['+'])}.")
+w("")
 w("The brackets are the compatible runs' edges refined by bisection (epivae-relax3d --refine); the extrapolated "
   "columns are epivae-analyze's `xi_minus_est`, `xi_plus_est` (zero of the line through |⟨p⟩ − p0| of the "
   "two converged incompatible steps outside, else the bracket's midpoint); paper: \"This relation agrees "
