@@ -11,3 +11,7 @@ test('workflow-slurm', find_program('sh'),
 test('workflow-ensemble', find_program('sh'),
   args : [files('test_ensemble.sh')],
   env : test_env, suite : 'workflow', timeout : 300)
+# The paper-method rules (workflow/rules/paper_method.smk) on a 36-cell sample: table, screen, P(n).
+test('workflow-paper-method', find_program('sh'),
+  args : [files('test_paper_method.sh')],
+  env : test_env, suite : 'workflow', timeout : 120)
