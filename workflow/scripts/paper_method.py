@@ -145,9 +145,10 @@ def euler(spec):
                 a.plot(np.array(T)[ok], y[ok], marker=marks[N], ls="-" if fill else ":",
                        color="C0" if N == sizes[0] else "C2", mfc=None if fill else "none",
                        label=f"N={N}, {lab}")
-                for t, r in zip(np.array(T)[~ok], np.array(rr)[~ok]):  # above the sweep: an arrow
-                    a.annotate("", xy=(t, r["sweep_top"] + 0.004), xytext=(t, r["sweep_top"]),
-                               arrowprops=dict(arrowstyle="->", color="C0" if N == sizes[0] else "C2"))
+                if fill and (~ok).any():  # not met in the sweep: a triangle at its top
+                    a.plot(np.array(T)[~ok], [r["sweep_top"] for r in np.array(rr)[~ok]], ls="none",
+                           marker="^", color="C0" if N == sizes[0] else "C2",
+                           label=f"N={N}: not met by the sweep's top")
             a.axhline(rr[0]["q_star_converged"], color="C0" if N == sizes[0] else "C2", lw=0.8,
                       ls="--", label=f"converged q*, N={N}")
             b.plot(T, [r["q_min_euler"] for r in rr], marker=marks[N], color="C0" if N == sizes[0] else "C2",
@@ -254,7 +255,7 @@ def pn(spec):
              "seeds 1..M, no --target-d).\n".replace("{size}", str(spec["size"])),
              "| level | source | d | " + " | ".join(f"P({n})" for n in ns) + " |",
              "|---|---|---|" + "---|" * len(ns)]
-    for a, level in zip(ax, LEVELS):
+    for a, level, panel in zip(ax, LEVELS, "def"):
         st = tissue_stats(spec["tissues"][level])
         pd = np.array([np.mean(st["sides"] == n) for n in ns])
         files = sorted(glob.glob(os.path.join(spec["ensemble"], f"{level}_N{spec['size']}_s*.h5")))
@@ -271,7 +272,7 @@ def pn(spec):
             a.errorbar(ns, ens.mean(0), yerr=ens.std(0, ddof=1) if len(ens) > 1 else None, fmt="o",
                        color="C3", ms=4, capsize=3,
                        label=f"ensemble N={spec['size']} ({len(ens)}), d = {np.mean(ds):.3f} ± {np.std(ds, ddof=1):.3f}")
-        a.set_title(f"{level}")
+        a.set_title(f"({panel}) {level}")
         a.set_xlabel("n (sides)")
         a.set_xticks(ns)
         a.legend(fontsize=7)
