@@ -206,7 +206,11 @@ def screen(spec):
     rows = []
     for v, opts in sc["variants"].items():
         for p in sc["presets"]:
-            st = [tissue_stats(spec["files"][f"{v}|{p}|{s}"]) for s in sc["seeds"]]
+            # the runs present: a screen stopped part way reports what it has (n per row)
+            st = [tissue_stats(f) for f in (spec["files"][f"{v}|{p}|{s}"] for s in sc["seeds"])
+                  if os.path.exists(f)]
+            if not st:
+                continue
             d = np.array([x["d"] for x in st])
             p4 = np.array([x["p4"] for x in st])
             rows.append({"variant": v, "options": opts or "(preset)", "preset": p, "n": len(st),
@@ -233,7 +237,7 @@ def screen(spec):
         f.write("|---|---|---|---|---|---|---|---|\n")
         for r in rows:
             f.write(f"| {r['variant']} | `{r['options']}` | {r['preset']} ({r['d_paper']:.3f}) | "
-                    f"{r['d_mean']:.3f} ± {r['d_sd']:.3f} | {r['d_shift']:+.3f} | {r['p4_mean']:.4f} | "
+                    f"{r['d_mean']:.3f} ± {r['d_sd']:.3f} (n = {r['n']}) | {r['d_shift']:+.3f} | {r['p4_mean']:.4f} | "
                     f"{r['with_quads']}/{r['n']} | {r['t1_mean']:.3g} |\n")
 
 
