@@ -48,7 +48,7 @@ for page in sorted(glob.glob(os.path.join(top, "figures", "values*.md"))):
         q = float(cols[7])
         check(q >= qn(nmin) - 5e-5, "%s %s: q* %.4f >= q_%d = %.5f" % (os.path.basename(page), cols[0], q, nmin, qn(nmin)))
         seen += 1
-    if "paper" in page:
+    if "paper" in os.path.basename(page):  # the page's name, not its folder (a checkout under wt-paper)
         check(seen >= 1, "%s: %d data samples read" % (os.path.basename(page), seen))
 
 samples = sorted(glob.glob(os.path.join(top, "figures", "ensemble", "samples", "*.h5")))
