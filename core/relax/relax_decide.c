@@ -9,15 +9,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* 1 when every cell of the current state matches p0 within the threshold. */
+/* 1 when every cell of the current state matches p0 within the threshold: the
+ * sweep's criterion (ev_sweep_max_dev, as ev_relax_compatible) on the cells'
+ * P_k / sqrt(box area/N), made in r->cP. */
 static int state_compatible(ev_relax *r)
 {
     const ev_tissue *t = r->t;
     const double sA = sqrt(ev_relax_box_area(t) / t->nc);
     ev_vae_cells(&r->p.vae, t, t->pos, t->pos_basal, 1.0, r->cA, r->cP, r->cAb, r->cPb, r->cV, NULL, NULL);
-    for (int c = 0; c < t->nc; c++)
-        if (!(fabs(r->cP[c] / sA - r->p0) <= r->p.threshold)) return 0;
-    return 1;
+    for (int c = 0; c < t->nc; c++) r->cP[c] /= sA;
+    return ev_sweep_max_dev(r->cP, t->nc, r->p0) <= r->p.threshold;
 }
 
 int ev_relax_decide(ev_relax *r, int *decided, int *converged, double *max_force, long *iterations)

@@ -454,14 +454,14 @@ static int run_settle(sweeper *s)
                 return st;
         }
         int replaced = 0;
-        if (row->status == EV_STATUS_CAPPED && r->p.method == EV_MIN_NEWTON &&
-            (st = retry_capped(s, q->next, &replaced)))
-            return st;
-        if (!settle && !replaced) { /* nothing new to report */
+        const int retry = row->status == EV_STATUS_CAPPED && r->p.method == EV_MIN_NEWTON;
+        if (retry && (st = retry_capped(s, q->next, &replaced))) return st;
+        if (!settle && !retry) {
             q->next++;
             continue;
         }
-        if (s->report) s->report(s->ctx, row, replaced ? 0 : stalled, ++q->done, s->n);
+        /* a failed retry changed the row's iterations only: no new report, but a finished state (checkpoint) */
+        if (s->report && (settle || replaced)) s->report(s->ctx, row, replaced ? 0 : stalled, ++q->done, s->n);
         q->next++;
         if ((st = finished(s))) return st;
     }
